@@ -1,0 +1,1 @@
+# Deployment material: Fast DDS XML profiles, service sets, systemd units, security.

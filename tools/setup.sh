@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Set up a Debian 12 machine for Flydar and build it: installs the Debian packages that are missing
+# (apt-get, as root or through sudo), configures with Ninja and builds everything into build/.
+#
+#   tools/setup.sh [--build-dir DIR] [--ci] [--sanitize address,undefined] [--no-build] [--jobs N]
+#
+# --ci turns compiler warnings into errors. Safe to rerun: it only installs what is missing and
+# rebuilds what changed.
+set -euo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_dir="$here/build"
+werror=OFF
+sanitize=""
+do_build=1
+jobs=$(nproc)
+build_type=RelWithDebInfo
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build-dir) build_dir=$2; shift 2 ;;
+    --ci) werror=ON; shift ;;
+    --sanitize) sanitize=$2; shift 2 ;;
+    --no-build) do_build=0; shift ;;
+    --jobs) jobs=$2; shift 2 ;;
+    --debug) build_type=Debug; shift ;;
+    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "setup.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+
+# Everything the build, the tests and the tools use; all from Debian 12.
+packages=(
+  build-essential cmake ninja-build pkg-config git ca-certificates
+  default-jre-headless fastddsgen libfastrtps-dev libfastcdr-dev fastdds-tools
+  libeigen3-dev libpcl-dev libceres-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
+  libzstd-dev zlib1g-dev libpng-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  cyclonedds-dev cyclonedds-tools
+  clang libclang-rt-14-dev
+  iproute2 nftables openssl procps socat
+  nodejs npm
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${#missing[@]} Debian packages: ${missing[*]}"
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  # --no-install-recommends: libpcl-dev's recommends pull in desktop services (ModemManager, avahi).
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+if [ ! -f "$build_dir/build.ninja" ] || [ "$werror" = ON ] || [ -n "$sanitize" ]; then
+  cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
+        -DFLYDAR_WERROR="$werror" -DFLYDAR_SANITIZE="$sanitize"
+fi
+if [ "$do_build" = 1 ]; then
+  cmake --build "$build_dir" -j "$jobs"
+fi
