@@ -1,0 +1,9 @@
+# Evaluation tools (metrics and plots), one folder per area: rate/, scan/, slam/ ...
+# Each folder builds its own flydar-eval-<area> executable.
+file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT children)
+foreach(child IN LISTS children)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+    add_subdirectory(${child})
+  endif()
+endforeach()
