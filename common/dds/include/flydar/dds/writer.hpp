@@ -1,5 +1,7 @@
 #pragma once
 // Typed DataWriter that owns its entity. Thread-safe write().
+// Note: Fast DDS declares a global namespace ::dds, so write flydar::dds:: (or code inside
+// namespace flydar) rather than `using namespace flydar; dds::...`, which is ambiguous.
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 
