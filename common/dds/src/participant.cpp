@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "flydar/common/config.hpp"
+
 namespace flydar::dds {
 
 using eprosima::fastdds::dds::DomainParticipantFactory;
@@ -43,16 +45,16 @@ Participant::Participant(const ParticipantOptions& options) : name_(options.name
   if (!options.profile_file.empty()) {
     std::error_code ec;
     if (!std::filesystem::exists(options.profile_file, ec))
-      throw std::runtime_error("DDS profile file '" + options.profile_file + "' does not exist");
+      throw ConfigError(options.profile_file, "", 0, "DDS profile file does not exist");
     if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("DDS profile file '" + options.profile_file + "' is not a valid Fast DDS XML file");
+      throw ConfigError(options.profile_file, "", 0, "is not a valid Fast DDS XML profiles file");
     from_xml = true;
   }
 
   DomainParticipantQos qos;
   if (!options.participant_profile.empty()) {
     if (factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("DDS participant profile '" + options.participant_profile + "' not found");
+      throw ConfigError(options.profile_file, options.participant_profile, 0, "DDS participant profile not found");
     from_xml = true;
   } else {
     qos = factory->get_default_participant_qos();

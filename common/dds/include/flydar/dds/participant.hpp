@@ -31,7 +31,8 @@ struct ParticipantOptions {
 
 class Participant {
  public:
-  // Throws std::runtime_error naming the XML file or profile if creation fails.
+  // A missing or invalid XML file or profile: ConfigError naming it (exit code 2 in a node);
+  // other failures: std::runtime_error.
   explicit Participant(const ParticipantOptions& options);
   ~Participant();
   Participant(const Participant&) = delete;

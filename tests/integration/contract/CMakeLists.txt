@@ -1,0 +1,6 @@
+flydar_add_gtest(contract_two_process
+  SOURCES contract_test.cpp
+  DEPS flydar_test_support
+  LABELS integration
+  TIMEOUT 120)
+add_dependencies(test-contract_two_process flydar-contract)
