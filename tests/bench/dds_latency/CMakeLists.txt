@@ -1,0 +1,1 @@
+flydar_add_bench(dds_latency SOURCES dds_latency_bench.cpp DEPS flydar_dds flydar_test_support)
