@@ -12,6 +12,11 @@ flydar_add_gtest(common
           test/frames_test.cpp
   DEPS flydar_common)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
-  add_subdirectory(dds)
-endif()
+# Sub-libraries, each in its own folder: dds (Fast DDS wrappers), map, mcap, plot, ...
+file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT children)
+foreach(child IN LISTS children)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+    add_subdirectory(${child})
+  endif()
+endforeach()
