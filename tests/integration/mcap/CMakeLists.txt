@@ -6,12 +6,9 @@ foreach(f package.json package-lock.json read_mcap.cjs)
   configure_file(reader/${f} ${reader_dir}/${f} COPYONLY)
 endforeach()
 
-add_library(flydar_record_cdr_for_tests INTERFACE)
-target_include_directories(flydar_record_cdr_for_tests INTERFACE ${PROJECT_SOURCE_DIR}/tools/record/include)
-
 flydar_add_gtest(mcap-independent-reader
   SOURCES independent_reader_test.cpp
-  DEPS flydar_mcap flydar_msgs flydar_idl_texts flydar_record_cdr_for_tests
+  DEPS flydar_record_core
   LABELS integration TIMEOUT 300)
 if(TARGET test-mcap-independent-reader)
   target_compile_definitions(test-mcap-independent-reader PRIVATE FLYDAR_MCAP_READER_DIR="${reader_dir}")

@@ -17,9 +17,9 @@
 #include "RatePubSubTypes.h"
 #include "ScanPubSubTypes.h"
 #include "SlamPubSubTypes.h"
-#include "flydar/idl/texts.hpp"
 #include "flydar/mcap/writer.hpp"
 #include "flydar/record/cdr.hpp"
+#include "flydar/record/schema.hpp"
 #include "json.hpp"
 
 namespace flydar {
@@ -242,16 +242,16 @@ msg::Health health(std::uint32_t i) {
 }
 Json counters_json(const std::vector<msg::Counter>& cs) {
   std::vector<Json> items;
-  for (const auto& c : cs) items.push_back(obj({{"name", str(c.name())}, {"value", u64(c.value())}}));
+  for (const auto& c : cs) items.push_back(obj({{"name", str(c.name().to_string())}, {"value", u64(c.value())}}));
   return arr(items);
 }
 Json health_json(const msg::Health& h) {
-  return obj({{"service", str(h.service())},
+  return obj({{"service", str(h.service().to_string())},
               {"stamp", time_json(h.stamp())},
-              {"host", str(h.host())},
+              {"host", str(h.host().to_string())},
               {"pid", num(h.pid())},
               {"level", num(static_cast<std::uint32_t>(h.level()))},
-              {"message", str(h.message())},
+              {"message", str(h.message().to_string())},
               {"uptime_s", num(h.uptime_s())},
               {"samples_in", u64(h.samples_in())},
               {"samples_out", u64(h.samples_out())},
@@ -278,7 +278,7 @@ Json write_recording(const std::string& path, mcap::Compression compression) {
 
   auto add = [&](const std::string& topic, const std::string& type, int n, auto make, auto to_json, auto serialise,
                  std::vector<int> check) {
-    const std::string_view idl = idl::text(type);
+    const std::string idl = record::omgidl_schema_text(type);  // what flydar-record stores
     ASSERT_FALSE(idl.empty()) << type;
     const auto schema = w.add_schema(type, "omgidl",
                                      mcap::ByteSpan(reinterpret_cast<const std::uint8_t*>(idl.data()), idl.size()));
