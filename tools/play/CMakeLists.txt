@@ -1,0 +1,5 @@
+# flydar-play: an MCAP recording back onto the DDS topics. flydar_play_core (no DDS): window,
+# timing and acknowledgment pacing; the node shares flydar-record's topic endpoints.
+flydar_add_library(flydar_play_core SOURCES src/schedule.cpp)
+flydar_add_executable(play SOURCES src/main.cpp DEPS flydar_play_core flydar_record_dds)
+flydar_add_gtest(play SOURCES src/schedule_test.cpp DEPS flydar_play_core)
