@@ -57,6 +57,10 @@ DataWriterQos writer_qos(Publisher* publisher, std::string_view topic, const End
   // the oldest unacknowledged sample is replaced; max_blocking_time bounds write() otherwise.
   qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 50'000'000);
   qos.publish_mode().kind = SYNCHRONOUS_PUBLISH_MODE;
+  if (options.heartbeat_period_s > 0) {
+    // Readers acknowledge on heartbeats: a short period makes wait_for_acknowledgments() prompt.
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(options.heartbeat_period_s);
+  }
   qos.data_sharing().off();
   return qos;
 }
