@@ -106,6 +106,7 @@ int run(const Options& o) {
       }
     }
     shutdown::wait_for(200ms);  // let the matched readers finish discovering this writer
+    spdlog::debug("readers matched");
   }
 
   const auto ack_timeout = std::chrono::milliseconds(static_cast<long>(o.ack_timeout_s * 1000));
@@ -123,8 +124,13 @@ int run(const Options& o) {
   spdlog::info("playing {} topics of {} ({} messages in the file) {}", topics.size(), o.file, stats.message_count,
                o.fast ? "as fast as the readers take them" : "at rate " + std::to_string(o.rate));
 
+  std::uint64_t in_file = 0;  // messages of the chosen channels (the whole file, not the window)
+  for (const auto& [id, topic] : channels) {
+    const auto n = stats.channel_message_counts.find(id);
+    in_file += n == stats.channel_message_counts.end() ? 0 : n->second;
+  }
   std::uint64_t total = 0;
-  Progress progress("play", o.loop ? 0 : stats.message_count, o.quiet);
+  Progress progress("play", o.loop ? 0 : in_file, o.quiet);
   do {
     auto cursor = reader->messages(filter);
     const play::Schedule schedule(window.start_log_ns, monotonic_now_ns(), o.rate);
@@ -147,7 +153,9 @@ int run(const Options& o) {
       progress.update(++total);
     }
   } while (o.loop && !shutdown::requested());
+  spdlog::debug("all messages written; waiting for acknowledgments");
   for (auto& [topic, out] : outputs) wait_acks(out);
+  spdlog::debug("acknowledged");
   progress.finish();
   for (const auto& p : reader->problems()) spdlog::warn("{}: {}", o.file, p);
 

@@ -46,7 +46,9 @@ class TypedRecordingReader final : public RecordingReader {
 template <typename T>
 class TypedPlaybackWriter final : public PlaybackWriter {
  public:
-  TypedPlaybackWriter(dds::Participant& p, std::string_view topic) : writer_(p, topic) {}
+  // A player waits for acknowledgments (--fast); readers acknowledge when the writer sends a
+  // heartbeat, by default every 3 s. Heartbeats every 50 ms keep those waits short.
+  TypedPlaybackWriter(dds::Participant& p, std::string_view topic) : writer_(p, topic, playback_options()) {}
   const std::string& topic() const override { return writer_.topic_name(); }
   bool write_cdr(std::span<const std::uint8_t> cdr) override {
     const auto sample = from_cdr<typename dds::PubSubTypeOf<T>::type, T>(cdr);
@@ -59,6 +61,11 @@ class TypedPlaybackWriter final : public PlaybackWriter {
   int history_depth() const override { return writer_.raw()->get_qos().history().depth; }
 
  private:
+  static dds::EndpointOptions playback_options() {
+    dds::EndpointOptions o;
+    o.heartbeat_period_s = 0.05;
+    return o;
+  }
   dds::Writer<T> writer_;
 };
 
