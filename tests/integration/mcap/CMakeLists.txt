@@ -13,3 +13,11 @@ flydar_add_gtest(mcap-independent-reader
 if(TARGET test-mcap-independent-reader)
   target_compile_definitions(test-mcap-independent-reader PRIVATE FLYDAR_MCAP_READER_DIR="${reader_dir}")
 endif()
+
+flydar_add_gtest(mcap-record-play
+  SOURCES record_play_test.cpp
+  DEPS flydar_record_core flydar_test_support
+  LABELS integration TIMEOUT 300)
+if(TARGET test-mcap-record-play)
+  add_dependencies(test-mcap-record-play flydar-record flydar-play flydar-contract)
+endif()
