@@ -9,3 +9,5 @@ flydar_add_library(flydar_mcap
 flydar_add_gtest(mcap
   SOURCES src/records_test.cpp src/writer_reader_test.cpp src/corrupt_test.cpp src/recover_test.cpp
   DEPS flydar_mcap)
+
+flydar_add_bench(mcap SOURCES src/mcap_bench.cpp DEPS flydar_mcap)
