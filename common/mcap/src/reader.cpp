@@ -50,27 +50,7 @@ void for_each_record(ByteSpan buf, const std::string& where,
   }
 }
 
-// Parsed Chunk header with a view of its (compressed) records.
-struct ChunkView {
-  std::uint64_t message_start_time = 0, message_end_time = 0, uncompressed_size = 0;
-  std::uint32_t uncompressed_crc = 0;
-  std::string compression;
-  ByteSpan records;
-};
-
-ChunkView parse_chunk_view(ByteSpan content) {
-  codec::ByteReader r(content, "Chunk record");
-  ChunkView c;
-  c.message_start_time = r.u64("message_start_time");
-  c.message_end_time = r.u64("message_end_time");
-  c.uncompressed_size = r.u64("uncompressed_size");
-  c.uncompressed_crc = r.u32("uncompressed_crc");
-  c.compression = r.string("compression");
-  c.records = r.bytes_u64_view("records");
-  return c;
-}
-
-Bytes decode_chunk(const ChunkView& c, const ReaderOptions& o) {
+Bytes decode_chunk(const Chunk& c, const ReaderOptions& o) {
   Bytes out;
   if (c.compression.empty()) {
     if (c.uncompressed_size != c.records.size()) {
@@ -92,8 +72,8 @@ Bytes decode_chunk(const ChunkView& c, const ReaderOptions& o) {
 
 Message parse_message_record(ByteSpan content) { return std::get<Message>(parse_record(0x05, content)); }
 
-// What a linear scan of the data section finds.
-struct ScanResult {
+// What the reader knows of a file: from the summary, or gathered by a linear scan.
+struct Contents {
   std::vector<Region> regions;
   std::map<std::uint16_t, Schema> schemas;
   std::map<std::uint16_t, Channel> channels;
@@ -101,13 +81,17 @@ struct ScanResult {
   std::vector<ChunkIndex> chunk_indexes;
   std::vector<MetadataIndex> metadata_indexes;
   std::vector<AttachmentIndex> attachment_indexes;
+};
+
+// What a linear scan of the data section finds.
+struct ScanResult : Contents {
   std::vector<std::string> problems;
   bool reached_data_end = false;
 };
 
 }  // namespace
 
-struct Reader::Impl {
+struct Reader::Impl : Contents {
   detail::InputFile file;
   ReaderOptions options;
   Header header;
@@ -115,13 +99,6 @@ struct Reader::Impl {
   bool indexed = false;
   bool complete = false;
   mutable std::vector<std::string> problems;
-  std::map<std::uint16_t, Schema> schemas;
-  std::map<std::uint16_t, Channel> channels;
-  Statistics stats;
-  std::vector<ChunkIndex> chunk_indexes;
-  std::vector<MetadataIndex> metadata_indexes;
-  std::vector<AttachmentIndex> attachment_indexes;
-  std::vector<Region> regions;
 
   Impl(const std::string& path, const ReaderOptions& o) : file(path), options(o) {}
 
@@ -156,13 +133,7 @@ struct Reader::Impl {
       }
     }
     ScanResult s = scan();
-    schemas = std::move(s.schemas);
-    channels = std::move(s.channels);
-    stats = s.stats;
-    chunk_indexes = std::move(s.chunk_indexes);
-    metadata_indexes = std::move(s.metadata_indexes);
-    attachment_indexes = std::move(s.attachment_indexes);
-    regions = std::move(s.regions);
+    static_cast<Contents&>(*this) = std::move(static_cast<Contents&>(s));
     problems.insert(problems.end(), s.problems.begin(), s.problems.end());
   }
 
@@ -350,7 +321,7 @@ struct Reader::Impl {
             ci.chunk_start_offset = pos;
             ci.chunk_length = record_length;
             try {
-              const ChunkView view = parse_chunk_view(content);
+              const Chunk view = std::get<Chunk>(parse_record(op, content));
               ci.compression = view.compression;
               ci.compressed_size = view.records.size();
               ci.uncompressed_size = view.uncompressed_size;
@@ -432,7 +403,7 @@ struct Reader::Impl {
     if (op != 0x06 || kRecordPrefixBytes + content.size() != r.length) {
       throw FormatError("no Chunk record of the indexed length" + at(r.offset));
     }
-    const Bytes records = decode_chunk(parse_chunk_view(content), options);
+    const Bytes records = decode_chunk(std::get<Chunk>(parse_record(op, content)), options);
     if (!r.index || r.index->message_index_offsets.empty()) {
       take_records(records, "chunk" + at(r.offset));
       return out;
