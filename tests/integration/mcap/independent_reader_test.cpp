@@ -11,6 +11,8 @@
 #include <fstream>
 #include <map>
 
+#include <unistd.h>
+
 #include "HealthPubSubTypes.h"
 #include "ImuPubSubTypes.h"
 #include "LaserPubSubTypes.h"
@@ -34,15 +36,15 @@ bool have(const std::string& program) {
   return std::system(("command -v " + program + " > /dev/null 2>&1").c_str()) == 0;
 }
 
-// Installs the npm packages once (npm ci from the committed lock file). Empty string: ready.
+// Installs the npm packages (npm ci from the committed lock file) unless the installed ones came
+// from the same lock file. Test processes may run this at once (ctest -j): flock serialises them.
+// Empty string: ready.
 std::string install_reader() {
-  if (fs::exists(kReaderDir / "node_modules" / "@mcap" / "core") &&
-      fs::exists(kReaderDir / "node_modules" / "@foxglove" / "omgidl-serialization") &&
-      fs::exists(kReaderDir / "node_modules" / "fzstd")) {
-    return "";
-  }
-  const fs::path log = kReaderDir / "npm-install.log";
-  const std::string cmd = "cd '" + kReaderDir.string() + "' && npm ci --no-audit --no-fund > '" + log.string() + "' 2>&1";
+  const fs::path log = kReaderDir / ("npm-install." + std::to_string(::getpid()) + ".log");
+  const std::string cmd = "cd '" + kReaderDir.string() +
+                          "' && flock .install.lock sh -c 'cmp -s package-lock.json node_modules/.flydar-lock || "
+                          "(npm ci --no-audit --no-fund && cp package-lock.json node_modules/.flydar-lock)' > '" +
+                          log.string() + "' 2>&1";
   if (std::system(cmd.c_str()) != 0) {
     std::ifstream f(log);
     return "npm ci failed in " + kReaderDir.string() + ":\n" + std::string(std::istreambuf_iterator<char>(f), {});
