@@ -48,6 +48,10 @@ Participant::Participant(const ParticipantOptions& options) : name_(options.name
       throw ConfigError(options.profile_file, "", 0, "DDS profile file does not exist");
     if (factory->load_XML_profiles_file(options.profile_file) != ReturnCode_t::RETCODE_OK)
       throw ConfigError(options.profile_file, "", 0, "is not a valid Fast DDS XML profiles file");
+    // Fast DDS 2.9 keeps the default participant QoS it computed before this file was loaded;
+    // resetting it makes the file's default participant profile (transports, discovery,
+    // security properties) the default.
+    factory->set_default_participant_qos(eprosima::fastdds::dds::PARTICIPANT_QOS_DEFAULT);
     from_xml = true;
   }
 
