@@ -90,5 +90,21 @@
         </propertiesPolicy>
       </rtps>
     </participant>
+    <!-- Every writer and reader: fast repair of lost samples on a lossy radio link. Fast DDS's
+         default heartbeat period is 3 s, so one lost packet would delay a reliable topic by
+         seconds; 100 ms bounds the repair delay. The code sets everything else per topic
+         (common/dds/src/qos.cpp) on top of these defaults. -->
+    <data_writer profile_name="flydar_writer_defaults" is_default_profile="true">
+      <times>
+        <initialHeartbeatDelay><sec>0</sec><nanosec>10000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>5000000</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="flydar_reader_defaults" is_default_profile="true">
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>5000000</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
   </profiles>
 </dds>

@@ -52,7 +52,7 @@ int main_impl(int argc, char** argv) {
   double duration_s = 0;
   bool check = false;
   app.add_option("set", set_path, "Service set YAML file (deploy/sets/...)");
-  app.add_option("--log-dir", log_dir, "Folder for per-service logs and rendered profiles (default flydar-logs/SET)");
+  app.add_option("--log-dir", log_dir, "Folder for per-service logs and rendered profiles (default flydar-logs/<set file name>)");
   app.add_option("--duration", duration_s, "Stop the set after S seconds (default: run until stopped)")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--check", check, "Validate the set and print the start plan; start nothing");
@@ -83,6 +83,8 @@ int main_impl(int argc, char** argv) {
   }
   if (set_path.empty()) throw cli::UsageError("a service set file is required (see --help)");
   const std::string bin_dir = own_folder();
+  if (log_dir.empty()) log_dir = "flydar-logs/" + std::filesystem::path(set_path).stem().string();
+  log_dir = std::filesystem::absolute(log_dir).lexically_normal().string();
   const Lookup extra = chain({{"BIN_DIR", bin_dir}, {"LOG_DIR", log_dir}}, {});
   ServiceSet set = load_service_set(set_path, extra);
   if (check) {

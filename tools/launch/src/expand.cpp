@@ -67,6 +67,23 @@ std::string expand(std::string_view text, const Lookup& lookup) {
   return out;
 }
 
+std::string expand_xml(std::string_view text, const Lookup& lookup) {
+  std::string out;
+  while (!text.empty()) {
+    const std::size_t open = text.find("<!--");
+    if (open == std::string_view::npos) {
+      out += expand(text, lookup);
+      break;
+    }
+    out += expand(text.substr(0, open), lookup);
+    std::size_t close = text.find("-->", open + 4);
+    close = close == std::string_view::npos ? text.size() : close + 3;
+    out += text.substr(open, close - open);
+    text.remove_prefix(close);
+  }
+  return out;
+}
+
 std::optional<std::string> environment_lookup(std::string_view name) {
   const char* v = std::getenv(std::string(name).c_str());
   if (!v) return std::nullopt;

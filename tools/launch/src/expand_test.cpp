@@ -59,6 +59,14 @@ TEST(Expand, ErrorsNameTheProblem) {
   EXPECT_THROW(expand("${UNSET:-${B}", l), ExpandError);
 }
 
+TEST(Expand, XmlCommentsAreLeftAlone) {
+  const auto l = table({{"ADDR", "10.77.0.1"}});
+  EXPECT_EQ(expand_xml("<!-- set ${ADDR} or ${UNSET} -->\n<a>${ADDR}</a><!--${X}--><b>${UNSET:-1}</b>", l),
+            "<!-- set ${ADDR} or ${UNSET} -->\n<a>10.77.0.1</a><!--${X}--><b>1</b>");
+  EXPECT_EQ(expand_xml("<a>${ADDR}</a><!-- unterminated ${X}", l), "<a>10.77.0.1</a><!-- unterminated ${X}");
+  EXPECT_THROW(expand_xml("<!-- ok --><a>${UNSET}</a>", l), ExpandError);
+}
+
 TEST(Expand, EnvironmentLookupSeesTheProcessEnvironment) {
   ::setenv("FLYDAR_EXPAND_TEST", "42", 1);
   EXPECT_EQ(environment_lookup("FLYDAR_EXPAND_TEST").value_or(""), "42");

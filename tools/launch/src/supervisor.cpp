@@ -79,7 +79,7 @@ void render_template(const std::string& template_path, const Lookup& lookup, con
   ss << in.rdbuf();
   std::string text;
   try {
-    text = expand(ss.str(), lookup);
+    text = expand_xml(ss.str(), lookup);
   } catch (const ExpandError& e) {
     throw ExpandError(template_path + ": " + e.what());
   }

@@ -26,6 +26,10 @@ class ExpandError : public std::runtime_error {
 // Expands `text`; throws ExpandError naming the variable (unset) or the offset (malformed).
 std::string expand(std::string_view text, const Lookup& lookup);
 
+// As expand(), but text inside XML comments (<!-- ... -->) is copied as it is, so a profile
+// template can document its ${...} fields.
+std::string expand_xml(std::string_view text, const Lookup& lookup);
+
 // Looks up the process environment.
 std::optional<std::string> environment_lookup(std::string_view name);
 

@@ -49,7 +49,7 @@ struct RunReport {
 // Empty if it cannot be found or is not executable.
 std::string resolve_executable(const std::string& executable, const std::string& bin_dir);
 
-// Renders a profile template (expand.hpp) to `out_path`; ExpandError / std::runtime_error on failure.
+// Renders a profile template (expand_xml in expand.hpp) to `out_path`; ExpandError / std::runtime_error on failure.
 void render_template(const std::string& template_path, const Lookup& lookup, const std::string& out_path);
 
 class Supervisor {

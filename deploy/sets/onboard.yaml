@@ -1,0 +1,54 @@
+# The onboard computer: device gateways, rate estimator, scan assembler (SLAM optional).
+#   flydar-launch deploy/sets/onboard.yaml [--log-dir /var/log/flydar]
+# Change devices and the DDS profile with environment variables (or edit vars below):
+#   FLYDAR_IMU_DEVICE=udp://:14540 FLYDAR_ONBOARD_SLAM=true flydar-launch deploy/sets/onboard.yaml
+#   FLYDAR_DDS_TEMPLATE=deploy/dds/secure.xml FLYDAR_SECURITY_DIR=/etc/flydar/security ...
+# Command lines follow DESIGN.md ("Command line"); each node documents its flags (--help).
+name: onboard
+vars:
+  FLYDAR_DDS_TEMPLATE: "${SET_DIR}/../dds/lan.xml"
+  FLYDAR_IMU_DEVICE: "serial:///dev/ttyACM0:921600"
+  FLYDAR_LASER_DEVICE: "serial:///dev/ttyUSB0:256000"
+  FLYDAR_RATE_METHOD: own
+  FLYDAR_ONBOARD_SLAM: "false"
+dds:
+  profile_template: "${FLYDAR_DDS_TEMPLATE}"
+stop_grace_s: 5
+services:
+  imu-gateway:
+    executable: flydar-imu-gateway
+    args: [--device, "${FLYDAR_IMU_DEVICE}"]
+    restart: always
+    max_restarts: 10
+    backoff_initial_s: 0.2
+    backoff_max_s: 5
+  rate-estimator:
+    executable: flydar-rate-estimator
+    args: [--method, "${FLYDAR_RATE_METHOD}"]
+    after: [imu-gateway]
+    restart: always
+    max_restarts: 10
+    backoff_initial_s: 0.2
+    backoff_max_s: 5
+  laser-gateway:
+    executable: flydar-laser-gateway
+    args: [--device, "${FLYDAR_LASER_DEVICE}"]
+    restart: always
+    max_restarts: 10
+    backoff_initial_s: 0.2
+    backoff_max_s: 5
+  scan-assembler:
+    executable: flydar-scan-assembler
+    after: [rate-estimator, laser-gateway]
+    restart: always
+    max_restarts: 10
+    backoff_initial_s: 0.2
+    backoff_max_s: 5
+  slam:
+    executable: flydar-slam
+    after: [scan-assembler]
+    enabled: "${FLYDAR_ONBOARD_SLAM}"
+    restart: always
+    max_restarts: 10
+    backoff_initial_s: 0.5
+    backoff_max_s: 10
