@@ -40,8 +40,8 @@ Figure rate_figure(int samples) {
       .line(t, err_b, "estimate B", {.color = colors::cycle(3), .width_px = 1.0});
   fig.add_panel("Error distribution", "error (Hz)", "samples")
       .histogram(err_a, 60, "estimate A", {.color = colors::cycle(2)})
-      .histogram(err_b, 60, "estimate B", {.color = colors::cycle(3)});
-  fig.share_x(false);
+      .histogram(err_b, 60, "estimate B", {.color = colors::cycle(3)})
+      .independent_x();
   return fig;
 }
 
@@ -72,15 +72,17 @@ MapImage room_map() {
     truth.push_back(p);
     estimate.push_back({p.x + 0.15 * std::sin(3.0 * a), p.y + 0.1 * std::cos(2.0 * a)});
   }
-  for (int i = 0; i < 720; ++i) {  // one scan from (5, 2): hits on the walls
+  for (int i = 0; i < 720; ++i) {  // one scan from (5, 2): march each ray to the first wall
     const double a = 2.0 * std::numbers::pi * i / 720.0;
-    const double dx = std::cos(a), dy = std::sin(a);
-    double range = 1e9;
-    if (dx > 1e-9) range = std::min(range, (16.9 - 5.0) / dx);
-    if (dx < -1e-9) range = std::min(range, (-0.9 - 5.0) / dx);
-    if (dy > 1e-9) range = std::min(range, (11.9 - 2.0) / dy);
-    if (dy < -1e-9) range = std::min(range, (0.1 - 2.0) / dy);
-    if (range < 12.0) scan.push_back({5.0 + range * dx, 2.0 + range * dy});
+    for (double r = 0.0; r < 12.0; r += res / 2.0) {
+      const Point p{5.0 + r * std::cos(a), 2.0 + r * std::sin(a)};
+      const int c = static_cast<int>(std::floor((p.x + 2.0) / res)), row = static_cast<int>(std::floor((p.y + 1.0) / res));
+      if (c < 0 || c >= w || row < 0 || row >= h) break;
+      if (cells[static_cast<std::size_t>(row * w + c)] == 100) {
+        scan.push_back(p);
+        break;
+      }
+    }
   }
   img.trajectory(truth, "true trajectory", colors::kBlack, 2.0)
       .trajectory(estimate, "estimated trajectory", colors::cycle(0), 2.0)

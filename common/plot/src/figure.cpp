@@ -108,6 +108,11 @@ Panel& Panel::legend(LegendPosition position) {
   return *this;
 }
 
+Panel& Panel::independent_x(bool independent) {
+  own_x_ = independent;
+  return *this;
+}
+
 Panel& Panel::height_weight(double weight) {
   weight_ = std::isfinite(weight) && weight > 0.0 ? weight : 1.0;
   return *this;

@@ -307,8 +307,10 @@ Canvas Figure::render() const {
   const int avail = height_ - top - bottom - gap * static_cast<int>(panels_.size() - 1);
   std::vector<PanelLayout> layouts(panels_.size());
   Range shared_x;
-  bool shared_fixed = false;
+  bool shared_fixed = false, shared_pad = false;
   for (const auto& p : panels_) {
+    if (p->own_x_) continue;
+    shared_pad = shared_pad || PanelLayout::padded_x(*p);
     if (!shared_fixed && (std::isfinite(p->xlo_) || std::isfinite(p->xhi_))) {
       shared_x = finish(PanelLayout::x_range(*p), 0.0, p->xlo_, p->xhi_);
       shared_fixed = true;
@@ -327,9 +329,10 @@ Canvas Figure::render() const {
     const int title_h = p.title_.empty() ? 4 * s : line + 8 * s;
     const int below = tick + 4 * s + line + (p.xlabel_.empty() ? 0 : 6 * s + line);
     L.map.area = {0, y0 + title_h, 0, std::max(y0 + title_h + 2, y1 - below)};
-    const double xpad = PanelLayout::padded_x(p) ? 0.03 : 0.0;
-    L.map.x = share_x_ && !shared_fixed ? finish(shared_x, xpad, kNaN, kNaN)
-              : share_x_               ? shared_x
+    const bool shared = share_x_ && !p.own_x_;
+    const double xpad = (shared ? shared_pad : PanelLayout::padded_x(p)) ? 0.03 : 0.0;
+    L.map.x = shared && !shared_fixed ? finish(shared_x, xpad, kNaN, kNaN)
+              : shared                 ? shared_x
                                        : finish(PanelLayout::x_range(p), xpad, p.xlo_, p.xhi_);
     L.map.y = finish(PanelLayout::y_range(p, L.map.x), 0.05, p.ylo_, p.yhi_);
     L.yticks = fitted_ticks(L.map.y, L.map.area.height(), s, false);

@@ -284,8 +284,8 @@ std::vector<int> decode(std::string_view s) {
 
 int line_width(const std::vector<int>& text, std::size_t begin, std::size_t end, int scale, bool bold) {
   int w = 0;
-  for (std::size_t i = begin; i < end; ++i) w += glyphs()[static_cast<std::size_t>(text[i])].advance + (bold ? 1 : 0);
-  return w > 0 ? (w - 1) * scale : 0;  // no trailing spacing
+  for (std::size_t i = begin; i < end; ++i) w += glyphs()[static_cast<std::size_t>(text[i])].advance * scale + (bold ? 1 : 0);
+  return w > 0 ? w - scale : 0;  // no spacing after the last glyph
 }
 
 }  // namespace
@@ -311,26 +311,27 @@ PixelRect draw_text(Canvas& canvas, Point anchor, std::string_view utf8, const T
   const TextSize size = text_size(utf8, scale, style.bold);
   if (!std::isfinite(anchor.x) || !std::isfinite(anchor.y)) return {};
   // Offsets of the box's top-left corner from the anchor, in text-aligned coordinates.
-  double along = 0.0, across = 0.0;
-  if (style.halign == HAlign::kCenter) along = -size.width / 2.0;
-  if (style.halign == HAlign::kRight) along = -size.width;
+  double shift = 0.0, across = 0.0;
+  if (style.halign == HAlign::kCenter) shift = -size.width / 2.0;
+  if (style.halign == HAlign::kRight) shift = -size.width;
   switch (style.valign) {
     case VAlign::kTop: across = 0.0; break;
     case VAlign::kMiddle: across = -((font::kBaseline - font::kCapTop) * scale + scale) / 2.0; break;
     case VAlign::kBaseline: across = -(font::kBaseline - font::kCapTop + 1) * scale; break;
     case VAlign::kBottom: across = -size.height; break;
   }
-  // Unrotated: box x = anchor.x + along, y = anchor.y + across. Vertical (counter-clockwise): text
+  // Unrotated: box x = anchor.x + shift, y = anchor.y + across. Vertical (counter-clockwise): text
   // runs up from the anchor, the box's "top" faces left.
-  const int ox = static_cast<int>(std::lround(style.vertical ? anchor.x + across : anchor.x + along));
-  const int oy = static_cast<int>(std::lround(style.vertical ? anchor.y - along : anchor.y + across));
-  auto plot = [&](int u, int v) {  // u along the text, v across (down), both >= 0 in the box
+  const int ox = static_cast<int>(std::lround(style.vertical ? anchor.x + across : anchor.x + shift));
+  const int oy = static_cast<int>(std::lround(style.vertical ? anchor.y - shift : anchor.y + across));
+  // One glyph pixel: `along` device pixels along the text, `v` glyph rows across (down).
+  auto plot = [&](int along, int v) {
     for (int dy = 0; dy < scale; ++dy) {
       for (int dx = 0; dx < scale; ++dx) {
         if (style.vertical) {
-          canvas.blend_pixel(ox + v * scale + dy, oy - u * scale - dx - 1, style.color);
+          canvas.blend_pixel(ox + v * scale + dy, oy - along - dx - 1, style.color);
         } else {
-          canvas.blend_pixel(ox + u * scale + dx, oy + v * scale + dy, style.color);
+          canvas.blend_pixel(ox + along + dx, oy + v * scale + dy, style.color);
         }
       }
     }
@@ -349,12 +350,12 @@ PixelRect draw_text(Canvas& canvas, Point anchor, std::string_view utf8, const T
       if (bits == 0) continue;
       for (int c = 0; c < kGlyphWidth; ++c) {
         if ((bits & (1 << c)) == 0) continue;
-        const int u = pen + c - g.left, v = r - font::kCapTop + line * font::kLineAdvance;
-        plot(u, v);
-        if (style.bold) plot(u + 1, v);
+        const int along = pen + (c - g.left) * scale, v = r - font::kCapTop + line * font::kLineAdvance;
+        plot(along, v);
+        if (style.bold) plot(along + 1, v);  // bold: the glyph again, one device pixel to the right
       }
     }
-    pen += g.advance + (style.bold ? 1 : 0);
+    pen += g.advance * scale + (style.bold ? 1 : 0);
   }
   if (style.vertical) return {ox, oy - size.width, ox + size.height, oy};
   return {ox, oy, ox + size.width, oy + size.height};

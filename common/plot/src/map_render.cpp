@@ -29,6 +29,9 @@ TextStyle label_style(int scale, HAlign h, VAlign v, bool bold = false) {
   return s;
 }
 
+// Text magnification for a picture of this width (as figures do).
+int text_scale(int width_px) { return width_px >= 1800 ? 2 : 1; }
+
 // A nice length (1, 2 or 5 x 10^k metres) no longer than `max_m`.
 double nice_length(double max_m) {
   const double decade = std::pow(10.0, std::floor(std::log10(max_m)));
@@ -43,9 +46,12 @@ double nice_length(double max_m) {
 MapImage::MapImage(const GridView& grid, MapStyle style) : style_(std::move(style)) {
   valid_ = grid.cells != nullptr && grid.width > 0 && grid.height > 0 && std::isfinite(grid.resolution_m) &&
            grid.resolution_m > 0.0 && std::isfinite(grid.origin_x_m) && std::isfinite(grid.origin_y_m);
-  const int scale_guess = 1;
-  const int band = style_.title.empty() ? 0 : text_size(style_.title, scale_guess).height + 14;
+  auto band_for = [&](int width_px) {
+    return style_.title.empty() ? 0 : text_size(style_.title, text_scale(width_px)).height + 14 * text_scale(width_px);
+  };
+  int band = 0;
   if (!valid_) {
+    band = band_for(320);
     canvas_ = Canvas(320, 240 + band, style_.unknown);
     area_ = {0, band, 320, 240 + band};
     transform_ = MapTransform(0.0, 0.0, 160.0, band + 120.0, 20.0);
@@ -79,6 +85,7 @@ MapImage::MapImage(const GridView& grid, MapStyle style) : style_(std::move(styl
     while (ppc == 1 && (std::max(cw, ch) + per - 1) / per > max_px) ++per;
     const int out_w = per > 1 ? (cw + per - 1) / per : cw * ppc;
     const int out_h = per > 1 ? (ch + per - 1) / per : ch * ppc;
+    band = band_for(out_w);
     canvas_ = Canvas(out_w, out_h + band, colors::kWhite);
     area_ = {0, band, out_w, band + out_h};
     transform_ = MapTransform(grid.origin_x_m + c0 * grid.resolution_m, grid.origin_y_m + r1 * grid.resolution_m,
@@ -112,8 +119,9 @@ MapImage::MapImage(const GridView& grid, MapStyle style) : style_(std::move(styl
     }
   }
   if (band > 0) {
-    draw_text(canvas_, {canvas_.width() / 2.0, 7.0}, style_.title,
-              label_style(scale_guess, HAlign::kCenter, VAlign::kTop, true));
+    const int s = text_scale(canvas_.width());
+    draw_text(canvas_, {canvas_.width() / 2.0, 7.0 * s}, style_.title,
+              label_style(s, HAlign::kCenter, VAlign::kTop, true));
   }
 }
 
@@ -179,7 +187,7 @@ MapImage& MapImage::segment(Point a_m, Point b_m, Color color, double width_px, 
 
 Canvas MapImage::render() const {
   Canvas c = canvas_;
-  const int s = c.width() >= 1800 ? 2 : 1;
+  const int s = text_scale(c.width());
   const int line = text_size("Ag", s).height, pad = 5 * s, inset = 8 * s;
   const Color box_fill = colors::kWhite.with_alpha(0.85), box_edge = Color::hex(0x9a9a9a);
   if (style_.scale_bar && valid_ && area_.width() > 60 * s && area_.height() > 40 * s) {

@@ -65,6 +65,8 @@ class Panel {
   Panel& xlim(double lo, double hi);
   Panel& ylim(double lo, double hi);
   Panel& legend(LegendPosition position);
+  // Keep this panel's own x range when the figure shares x (e.g. a histogram under time series).
+  Panel& independent_x(bool independent = true);
   // Relative height of this panel among the figure's panels (default 1).
   Panel& height_weight(double weight);
 
@@ -93,6 +95,7 @@ class Panel {
   double ylo_ = std::numeric_limits<double>::quiet_NaN(), yhi_ = std::numeric_limits<double>::quiet_NaN();
   LegendPosition legend_ = LegendPosition::kAuto;
   double weight_ = 1.0;
+  bool own_x_ = false;
   int next_color_ = 0;
 };
 
@@ -111,7 +114,8 @@ class Figure {
 
   // A title above all panels.
   Figure& title(std::string text);
-  // All panels use one x range (the union of their data, or the first fixed xlim).
+  // All panels (but independent_x ones) use one x range: the union of their data, or the first
+  // fixed xlim among them.
   Figure& share_x(bool shared = true);
   // Integer text magnification (default: 1 below 1800 px width, else 2).
   Figure& text_scale(int scale);
