@@ -14,3 +14,5 @@ flydar_add_gtest(plot
 
 flydar_add_executable(plot-demo SOURCES demo/plot_demo_main.cpp demo/demo_pictures.cpp
   DEPS flydar_plot flydar_common)
+
+flydar_add_bench(plot SOURCES bench/plot_bench.cpp DEPS flydar_plot)

@@ -51,7 +51,7 @@ class Stroke {
  public:
   explicit Stroke(Canvas& canvas) : canvas_(canvas) {
     const auto n = static_cast<std::size_t>(canvas.width_) * static_cast<std::size_t>(canvas.height_);
-    if (canvas_.mask_.size() != n) canvas_.mask_.assign(n, 0);
+    if (canvas_.mask_.bytes.size() != n) canvas_.mask_.bytes.assign(n, 0);
   }
   Stroke(const Stroke&) = delete;
   Stroke& operator=(const Stroke&) = delete;
@@ -65,7 +65,7 @@ class Stroke {
 
   void cover(int x, int y, double coverage) {
     if (coverage <= 0.0) return;
-    auto& m = canvas_.mask_[static_cast<std::size_t>(y) * static_cast<std::size_t>(canvas_.width_) +
+    auto& m = canvas_.mask_.bytes[static_cast<std::size_t>(y) * static_cast<std::size_t>(canvas_.width_) +
                             static_cast<std::size_t>(x)];
     const auto v = static_cast<std::uint8_t>(clamp01(coverage) * 255.0 + 0.5);
     if (v > m) m = v;
@@ -178,7 +178,7 @@ class Stroke {
   void composite(Color c) {
     for (int y = y0_; y < y1_; ++y) {
       for (int x = x0_; x < x1_; ++x) {
-        auto& m = canvas_.mask_[static_cast<std::size_t>(y) * static_cast<std::size_t>(canvas_.width_) +
+        auto& m = canvas_.mask_.bytes[static_cast<std::size_t>(y) * static_cast<std::size_t>(canvas_.width_) +
                                 static_cast<std::size_t>(x)];
         if (m == 0) continue;
         canvas_.blend_pixel(x, y, c, m / 255.0);

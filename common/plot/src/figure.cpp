@@ -108,6 +108,11 @@ Panel& Panel::legend(LegendPosition position) {
   return *this;
 }
 
+Panel& Panel::equal_aspect(bool equal) {
+  equal_aspect_ = equal;
+  return *this;
+}
+
 Panel& Panel::independent_x(bool independent) {
   own_x_ = independent;
   return *this;

@@ -51,32 +51,54 @@ Range finish(Range r, double pad, double fixed_lo, double fixed_hi) {
 
 bool finite(Point p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 
-// Keeps the first, lowest, highest and last point of every run of consecutive points that fall in
-// one pixel column, and one break for each run of non-finite points.
-std::vector<Point> decimate_columns(const std::vector<Point>& in) {
-  std::vector<Point> out;
-  out.reserve(std::min<std::size_t>(in.size(), 8192));
-  for (std::size_t i = 0; i < in.size();) {
-    if (!finite(in[i])) {
-      if (!out.empty() && finite(out.back())) out.push_back({kNaN, kNaN});
-      ++i;
-      continue;
+// Reduces a polyline as it streams in: of every run of consecutive points that fall in one pixel
+// column it keeps the first, lowest, highest and last (in their order), which draws the same
+// picture; a run of non-finite points becomes one break.
+class ColumnDecimator {
+ public:
+  explicit ColumnDecimator(std::vector<Point>& out) : out_(out) {}
+  ~ColumnDecimator() { flush(); }
+  ColumnDecimator(const ColumnDecimator&) = delete;
+  ColumnDecimator& operator=(const ColumnDecimator&) = delete;
+
+  void add(Point p) {
+    if (!finite(p)) {
+      flush();
+      if (!out_.empty() && finite(out_.back())) out_.push_back({kNaN, kNaN});
+      return;
     }
-    const double column = std::floor(in[i].x + 0.5);
-    std::size_t j = i, lo = i, hi = i;
-    while (j + 1 < in.size() && finite(in[j + 1]) && std::floor(in[j + 1].x + 0.5) == column) {
-      ++j;
-      if (in[j].y < in[lo].y) lo = j;
-      if (in[j].y > in[hi].y) hi = j;
+    const double column = std::floor(p.x + 0.5);
+    if (count_ > 0 && column != column_) flush();
+    if (count_ == 0) {
+      column_ = column;
+      first_ = lo_ = hi_ = {p, 0};
     }
-    const std::size_t picks[4] = {i, std::min(lo, hi), std::max(lo, hi), j};
-    for (int k = 0; k < 4; ++k) {
-      if (k == 0 || picks[k] != picks[k - 1]) out.push_back(in[picks[k]]);
-    }
-    i = j + 1;
+    last_ = {p, count_};
+    if (p.y < lo_.p.y) lo_ = last_;
+    if (p.y > hi_.p.y) hi_ = last_;
+    ++count_;
   }
-  return out;
-}
+
+ private:
+  struct Indexed {
+    Point p;
+    std::size_t i = 0;
+  };
+  void flush() {
+    if (count_ == 0) return;
+    const Indexed& a = lo_.i < hi_.i ? lo_ : hi_;
+    const Indexed& b = lo_.i < hi_.i ? hi_ : lo_;
+    const Indexed* picks[4] = {&first_, &a, &b, &last_};
+    for (int k = 0; k < 4; ++k) {
+      if (k == 0 || picks[k]->i != picks[k - 1]->i) out_.push_back(picks[k]->p);
+    }
+    count_ = 0;
+  }
+  std::vector<Point>& out_;
+  double column_ = 0.0;
+  std::size_t count_ = 0;
+  Indexed first_, lo_, hi_, last_;
+};
 
 struct Mapping {
   PixelRect area;
@@ -124,7 +146,7 @@ Ticks fitted_ticks(const Range& r, int length_px, int scale, bool horizontal) {
 // Everything about one panel's render that depends on its data (the friend of Panel).
 struct PanelLayout {
   const Panel* panel = nullptr;
-  Range xdata, ydata;
+  Range base_x, base_y;  // ranges before equal-aspect widening
   Mapping map;
   Ticks xticks, yticks;
   std::vector<std::vector<Point>> pixels;  // per series, after decimation (for the legend)
@@ -158,6 +180,15 @@ struct PanelLayout {
     return r;
   }
 
+  // Widens the base x or y range so one unit spans as many pixels on both axes.
+  void equalise() {
+    const double w = std::max(map.area.width() - 1, 1), h = std::max(map.area.height() - 1, 1);
+    const double unit = std::max((base_x.hi - base_x.lo) / w, (base_y.hi - base_y.lo) / h);
+    const double cx = (base_x.lo + base_x.hi) / 2.0, cy = (base_y.lo + base_y.hi) / 2.0;
+    map.x = {cx - unit * w / 2.0, cx + unit * w / 2.0};
+    map.y = {cy - unit * h / 2.0, cy + unit * h / 2.0};
+  }
+
   void draw_series(Canvas& c) {
     c.set_clip(map.area);
     for (const auto& s : panel->series_) {
@@ -166,15 +197,16 @@ struct PanelLayout {
       switch (s.kind) {
         case Panel::Kind::kLine:
         case Panel::Kind::kStep: {
-          pts.reserve(s.x.size() * (s.kind == Panel::Kind::kStep ? 2 : 1));
-          for (std::size_t i = 0; i < s.x.size(); ++i) {
-            const Point p = map.map(s.x[i], s.y[i]);
-            if (s.kind == Panel::Kind::kStep && i > 0 && finite(p) && !pts.empty() && finite(pts.back())) {
-              pts.push_back({p.x, pts.back().y});
+          {
+            ColumnDecimator reduce(pts);
+            Point prev{kNaN, kNaN};
+            for (std::size_t i = 0; i < s.x.size(); ++i) {
+              const Point p = map.map(s.x[i], s.y[i]);
+              if (s.kind == Panel::Kind::kStep && finite(p) && finite(prev)) reduce.add({p.x, prev.y});
+              reduce.add(p);
+              prev = p;
             }
-            pts.push_back(p);
           }
-          pts = decimate_columns(pts);
           if (s.style.dashed) {
             c.dashed_polyline(pts, s.color, w, 6.0 * w, 4.0 * w);
           } else {
@@ -335,18 +367,31 @@ Canvas Figure::render() const {
               : shared                 ? shared_x
                                        : finish(PanelLayout::x_range(p), xpad, p.xlo_, p.xhi_);
     L.map.y = finish(PanelLayout::y_range(p, L.map.x), 0.05, p.ylo_, p.yhi_);
+    L.base_x = L.map.x;
+    L.base_y = L.map.y;
     L.yticks = fitted_ticks(L.map.y, L.map.area.height(), s, false);
     any_ylabel = any_ylabel || !p.ylabel_.empty();
   }
-  // Horizontal layout: one left margin for all panels so their plot areas line up.
-  int label_w = 0;
-  for (const auto& L : layouts) label_w = std::max(label_w, max_label_width(L.yticks, s));
-  const int left = 10 * s + (any_ylabel ? line + 8 * s : 0) + label_w + 5 * s + tick;
+  // Horizontal layout: one left margin for all panels so their plot areas line up. A second pass
+  // settles what the first changed: equal-aspect ranges (and so the y labels) depend on the width,
+  // and the right margin must hold half of the widest x label.
   int right = 20 * s;
-  for (auto& L : layouts) {
-    L.map.area.x0 = left;
-    L.map.area.x1 = std::max(left + 2, width_ - right);
-    L.xticks = fitted_ticks(L.map.x, L.map.area.width(), s, true);
+  for (int pass = 0; pass < 2; ++pass) {
+    int label_w = 0;
+    for (const auto& L : layouts) label_w = std::max(label_w, max_label_width(L.yticks, s));
+    const int left = 10 * s + (any_ylabel ? line + 8 * s : 0) + label_w + 5 * s + tick;
+    int needed_right = 20 * s;
+    for (auto& L : layouts) {
+      L.map.area.x0 = left;
+      L.map.area.x1 = std::max(left + 2, width_ - right);
+      if (L.panel->equal_aspect_) {
+        L.equalise();
+        L.yticks = fitted_ticks(L.map.y, L.map.area.height(), s, false);
+      }
+      L.xticks = fitted_ticks(L.map.x, L.map.area.width(), s, true);
+      needed_right = std::max(needed_right, max_label_width(L.xticks, s) / 2 + 4 * s);
+    }
+    right = needed_right;
   }
 
   for (std::size_t i = 0; i < layouts.size(); ++i) {

@@ -165,6 +165,27 @@ TEST(Figure, LegendCanBeTurnedOff) {
   EXPECT_GT(differ, 100);
 }
 
+TEST(Figure, EqualAspectDrawsCirclesRound) {
+  std::vector<double> xs, ys;
+  for (int i = 0; i <= 360; ++i) {
+    xs.push_back(3.0 + 2.0 * std::cos(i * std::numbers::pi / 180.0));
+    ys.push_back(-1.0 + 2.0 * std::sin(i * std::numbers::pi / 180.0));
+  }
+  Figure fig(900, 400);
+  fig.add_panel("trajectory", "x (m)", "y (m)").equal_aspect().line(xs, ys, "", kRed, 1.0);
+  const Canvas c = fig.render();
+  const PixelRect a = fig.plot_area(0);
+  int x0 = a.x1, x1 = a.x0, y0 = a.y1, y1 = a.y0;
+  for (int y = a.y0; y < a.y1; ++y) {
+    for (int x = a.x0; x < a.x1; ++x) {
+      if (!reddish(c.pixel(x, y))) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  }
+  EXPECT_NEAR(x1 - x0, y1 - y0, 2);
+  EXPECT_GT(y1 - y0, 200);
+}
+
 TEST(Figure, MismatchedSeriesThrow) {
   Figure fig(100, 100);
   const std::vector<double> a{1, 2}, b{1};

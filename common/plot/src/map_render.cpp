@@ -96,16 +96,22 @@ MapImage::MapImage(const GridView& grid, MapStyle style) : style_(std::move(styl
         if (v < -1 || v > 100) ++invalid_cells_;
       }
     }
-    auto shade = [&](int v) {
-      if (v < 0 || v > 100) return style_.unknown;
-      return lerp(style_.free, style_.occupied, v / 100.0);
-    };
+    // One colour per cell value (-128..127), then whole pixel rows at a time.
+    Color lut[256];
+    for (int v = -128; v < 128; ++v) {
+      lut[v + 128] = v < 0 || v > 100 ? style_.unknown : lerp(style_.free, style_.occupied, v / 100.0);
+    }
+    std::vector<Color> row_px(static_cast<std::size_t>(out_w));
     for (int oy = 0; oy < out_h; ++oy) {
+      if (per == 1 && oy % ppc != 0) {  // same cells as the row above
+        std::copy_n(canvas_.data() + static_cast<std::size_t>(band + oy - 1) * out_w * 4, static_cast<std::size_t>(out_w) * 4,
+                    canvas_.data() + static_cast<std::size_t>(band + oy) * out_w * 4);
+        continue;
+      }
       for (int ox = 0; ox < out_w; ++ox) {
         int v = -1;
         if (per == 1) {
           v = cell(c0 + ox / ppc, r1 - 1 - oy / ppc);
-          if (v > 100) v = -1;
         } else {  // the most occupied known cell of the block
           for (int r = r1 - 1 - oy * per; r > std::max(r1 - 1 - (oy + 1) * per, r0 - 1); --r) {
             for (int c = c0 + ox * per; c < std::min(c0 + (ox + 1) * per, c1); ++c) {
@@ -114,8 +120,10 @@ MapImage::MapImage(const GridView& grid, MapStyle style) : style_(std::move(styl
             }
           }
         }
-        canvas_.set_pixel(ox, band + oy, shade(v));
+        row_px[static_cast<std::size_t>(ox)] = lut[v + 128];
       }
+      std::uint8_t* dst = canvas_.data() + static_cast<std::size_t>(band + oy) * out_w * 4;
+      for (const Color& px : row_px) *dst++ = px.r, *dst++ = px.g, *dst++ = px.b, *dst++ = px.a;
     }
   }
   if (band > 0) {

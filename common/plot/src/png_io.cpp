@@ -42,7 +42,10 @@ int write_rows(std::FILE* file, ErrorSink* sink, png_bytep* rows, png_uint_32 wi
     return 1;
   }
   png_init_io(png, file);
-  png_set_compression_level(png, 6);
+  // Level 3 with the "up" filter: a third of the time of libpng's defaults on plots and maps for
+  // about 15% larger files (measured on the demo pictures).
+  png_set_compression_level(png, 3);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
   png_set_IHDR(png, info, width, height, 8, with_alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);

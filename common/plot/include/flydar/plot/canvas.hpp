@@ -113,8 +113,20 @@ class Canvas {
   int width_ = 0, height_ = 0;
   std::vector<std::uint8_t> pixels_;
   PixelRect clip_;
-  // Scratch coverage mask (one byte per pixel) and the dirty rectangle used by shapes.
-  std::vector<std::uint8_t> mask_;
+  // Scratch coverage mask used while drawing a shape (one byte per pixel, all zero between shapes);
+  // copies of a canvas start without one.
+  struct Scratch {
+    std::vector<std::uint8_t> bytes;
+    Scratch() = default;
+    Scratch(const Scratch&) {}
+    Scratch& operator=(const Scratch&) {
+      bytes.clear();
+      return *this;
+    }
+    Scratch(Scratch&&) = default;
+    Scratch& operator=(Scratch&&) = default;
+  };
+  Scratch mask_;
 };
 
 }  // namespace flydar::plot

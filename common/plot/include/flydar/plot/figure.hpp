@@ -65,6 +65,9 @@ class Panel {
   Panel& xlim(double lo, double hi);
   Panel& ylim(double lo, double hi);
   Panel& legend(LegendPosition position);
+  // One x unit as long as one y unit on screen (trajectories in metres): the tighter axis widens.
+  // Overrides a shared x range for this panel.
+  Panel& equal_aspect(bool equal = true);
   // Keep this panel's own x range when the figure shares x (e.g. a histogram under time series).
   Panel& independent_x(bool independent = true);
   // Relative height of this panel among the figure's panels (default 1).
@@ -96,6 +99,7 @@ class Panel {
   LegendPosition legend_ = LegendPosition::kAuto;
   double weight_ = 1.0;
   bool own_x_ = false;
+  bool equal_aspect_ = false;
   int next_color_ = 0;
 };
 
