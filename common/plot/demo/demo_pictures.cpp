@@ -29,11 +29,11 @@ Figure rate_figure(int samples) {
   Figure fig(1400, 1000);
   fig.title("Rotation rate during gyro saturation (synthetic demo)").share_x(true);
   fig.add_panel("Rate", "time (s)", "rate (Hz)")
-      .line(t, truth, "truth", colors::kBlack, 2.0)
-      .line(t, gyro, "saturated gyro")
-      .line(t, est_a, "estimate A")
-      .line(t, est_b, "estimate B (lost 20-22 s)")
       .hline(gyro_limit_hz, "gyro limit 5.56 Hz")
+      .line(t, truth, "truth", colors::kBlack, 2.0)
+      .line(t, gyro, "saturated gyro", colors::cycle(0))
+      .line(t, est_a, "estimate A", colors::cycle(1))
+      .line(t, est_b, "estimate B (lost 20-22 s)", colors::cycle(2))
       .height_weight(1.6);
   fig.add_panel("Error against truth", "time (s)", "error (Hz)")
       .line(t, err_a, "estimate A", {.color = colors::cycle(2), .width_px = 1.0})
@@ -91,7 +91,7 @@ MapImage room_map() {
   for (int i = 0; i < 400; i += 50) {
     const Point p = estimate[static_cast<std::size_t>(i)];
     const Point q = estimate[static_cast<std::size_t>(i + 1)];
-    img.pose(p.x, p.y, std::atan2(q.y - p.y, q.x - p.x), colors::cycle(4), 16.0, "pose");
+    img.pose(p.x, p.y, std::atan2(q.y - p.y, q.x - p.x), colors::cycle(4), 22.0, "pose");
   }
   return img;
 }

@@ -352,7 +352,9 @@ PixelRect draw_text(Canvas& canvas, Point anchor, std::string_view utf8, const T
         if ((bits & (1 << c)) == 0) continue;
         const int along = pen + (c - g.left) * scale, v = r - font::kCapTop + line * font::kLineAdvance;
         plot(along, v);
-        if (style.bold) plot(along + 1, v);  // bold: the glyph again, one device pixel to the right
+        // Bold: widen strokes one device pixel to the right, except into one-pixel gaps (so 'm'
+        // keeps its counters).
+        if (style.bold && (bits & (0b11 << (c + 1))) == 0) plot(along + 1, v);
       }
     }
     pen += g.advance * scale + (style.bold ? 1 : 0);

@@ -163,12 +163,12 @@ MapImage& MapImage::points(std::span<const Point> world_m, std::string label, Co
 void MapImage::arrow(Canvas& c, Point tail, double yaw, double length, Color color) const {
   if (!std::isfinite(yaw) || !std::isfinite(tail.x) || !std::isfinite(tail.y)) return;
   const double dx = std::cos(yaw), dy = -std::sin(yaw);  // pixel y points down
-  const double head = std::max(5.0, length * 0.4);
+  const double head = std::max(6.0, length * 0.45);
   const Point tip{tail.x + dx * length, tail.y + dy * length};
   const Point base{tip.x - dx * head, tip.y - dy * head};
   c.line(tail, base, color, std::max(1.5, length / 8.0));
-  const Point tri[3] = {tip, {base.x - dy * head * 0.5, base.y + dx * head * 0.5},
-                        {base.x + dy * head * 0.5, base.y - dx * head * 0.5}};
+  const Point tri[3] = {tip, {base.x - dy * head * 0.6, base.y + dx * head * 0.6},
+                        {base.x + dy * head * 0.6, base.y - dx * head * 0.6}};
   c.fill_convex_polygon(tri, color);
 }
 

@@ -52,8 +52,13 @@ void nice_bounds(double& lo, double& hi, int max_ticks) {
   hi = std::ceil(hi / step - 1e-9) * step;
 }
 
+namespace {
+std::string format_fixed_zero(int decimals) { return decimals > 0 ? "0." + std::string(static_cast<std::size_t>(decimals), '0') : "0"; }
+}  // namespace
+
 std::string format_tick(double value, const Ticks& ticks) {
   if (ticks.step > 0.0 && std::abs(value) < ticks.step * 1e-6) value = 0.0;
+  if (value == 0.0) return ticks.scientific ? "0" : format_fixed_zero(ticks.decimals);
   char buf[64];
   std::snprintf(buf, sizeof(buf), ticks.scientific ? "%.*e" : "%.*f", ticks.decimals, value);
   std::string s = buf;

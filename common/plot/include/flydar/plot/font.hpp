@@ -1,7 +1,7 @@
 #pragma once
 // Text with the built-in bitmap font: a 5 x 13 px glyph per character (capitals 9 px tall, 2 px
 // descenders), drawn in proportional spacing (digits keep one width so numbers line up), scalable
-// by integer factors, optionally bold (the glyph drawn twice, 1 px apart) or vertical (turned 90
+// by integer factors, optionally bold (strokes one device pixel wider) or vertical (turned 90
 // degrees counter-clockwise, reading bottom to top, for y-axis labels). Covers printable ASCII plus
 // the symbols axis labels need: degree, micro, plus-minus and the Greek alpha, delta, sigma, phi,
 // psi, omega (UTF-8 input). Anything else is drawn as '?'. '\n' starts a new line.

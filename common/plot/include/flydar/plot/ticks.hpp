@@ -23,7 +23,7 @@ Ticks nice_ticks(double lo, double hi, int max_ticks);
 // [lo, hi] widened outwards to multiples of nice_step(hi - lo, max_ticks).
 void nice_bounds(double& lo, double& hi, int max_ticks);
 
-// The label of one tick: fixed with ticks.decimals digits, or exponent form; never "-0".
+// The label of one tick: fixed with ticks.decimals digits, or exponent form (zero as "0"); never "-0".
 std::string format_tick(double value, const Ticks& ticks);
 
 }  // namespace flydar::plot
