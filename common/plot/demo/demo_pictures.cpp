@@ -36,11 +36,11 @@ Figure rate_figure(int samples) {
       .line(t, est_b, "estimate B (lost 20-22 s)", colors::cycle(2))
       .height_weight(1.6);
   fig.add_panel("Error against truth", "time (s)", "error (Hz)")
-      .line(t, err_a, "estimate A", {.color = colors::cycle(2), .width_px = 1.0})
-      .line(t, err_b, "estimate B", {.color = colors::cycle(3), .width_px = 1.0});
+      .line(t, err_b, "estimate B", {.color = colors::cycle(2), .width_px = 1.0})
+      .line(t, err_a, "estimate A", {.color = colors::cycle(1), .width_px = 1.0});
   fig.add_panel("Error distribution", "error (Hz)", "samples")
-      .histogram(err_a, 60, "estimate A", {.color = colors::cycle(2)})
-      .histogram(err_b, 60, "estimate B", {.color = colors::cycle(3)})
+      .histogram(err_b, 60, "estimate B", {.color = colors::cycle(2)})
+      .histogram(err_a, 60, "estimate A", {.color = colors::cycle(1)})
       .independent_x();
   return fig;
 }
