@@ -38,8 +38,11 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   clang libclang-rt-14-dev
   iproute2 nftables openssl procps socat
-  nodejs npm
 )
+# Node.js + npm (independent MCAP/Foxglove readers in tests): some machines carry a nodejs build
+# that bundles npm and conflicts with Debian's npm package, so only ask for them when absent.
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
