@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "flydar/common/cli.hpp"
+#include "flydar/common/config.hpp"
 #include "flydar/common/log.hpp"
 #include "flydar/common/shutdown.hpp"
 #include "flydar/contract/samples.hpp"
@@ -223,8 +224,17 @@ int run_demo(const Options& o, const char* self) {
   return pub_rc == 0 && sub_rc == 0 ? cli::kExitOk : cli::kExitRuntime;
 }
 
+// YAML keys: count, period_ms, wait_s, timeout_s (flags override them).
+void load_config(const std::string& path, Options& o) {
+  ConfigMap map = ConfigMap::load_file(path);
+  map.get("count", o.count, 1u, 60u).get("period_ms", o.period_ms, 0, 10000);
+  map.get("wait_s", o.wait_s, 0.0, 3600.0).get("timeout_s", o.timeout_s, 0.0, 3600.0);
+  map.finish();
+}
+
 int main_impl(int argc, char** argv) {
   Options o;
+  if (auto path = cli::find_config_path(argc, argv)) load_config(*path, o);
   CLI::App app{"Publish / receive / check every Flydar contract type over Fast DDS", "flydar-contract"};
   cli::add_common(app, o.common);
   app.require_subcommand(1);
