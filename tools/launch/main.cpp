@@ -1,6 +1,6 @@
 // flydar-launch: runs a service set (deploy/sets/*.yaml) on this host.
 //
-//   flydar-launch SET.yaml [--log-dir DIR] [--duration S] [--check]
+//   flydar-launch SET.yaml [--log-dir DIR] [--duration S] [--check] [--log-level L] [--config F]
 //   flydar-launch render TEMPLATE [--output FILE] [--service NAME] [--set NAME=VALUE ...]
 //
 // See flydar/launch/supervisor.hpp for what running means, service_set.hpp for the set format.
@@ -13,6 +13,8 @@
 #include <iostream>
 
 #include "flydar/common/cli.hpp"
+#include "flydar/common/config.hpp"
+#include "flydar/common/log.hpp"
 #include "flydar/common/shutdown.hpp"
 #include "flydar/launch/service_set.hpp"
 #include "flydar/launch/supervisor.hpp"
@@ -47,10 +49,17 @@ void print_plan(const ServiceSet& set, const std::string& bin_dir) {
 
 int main_impl(int argc, char** argv) {
   CLI::App app{"Start a Flydar service set: prefixed logs, restarts with back-off, clean stop", "flydar-launch"};
-  app.set_help_flag("-h,--help", "Print this help and exit");
+  cli::CommonOptions common;
+  cli::add_common(app, common, /*with_dds=*/false);
   std::string set_path, log_dir;
   double duration_s = 0;
   bool check = false;
+  // Optional YAML with the defaults of the flags below (keys log_dir, duration_s); flags win.
+  if (const auto config = cli::find_config_path(argc, argv)) {
+    ConfigMap c = ConfigMap::load_file(*config);
+    c.get("log_dir", log_dir).get("duration_s", duration_s, 0.0, 1e9);
+    c.finish();
+  }
   app.add_option("set", set_path, "Service set YAML file (deploy/sets/...)");
   app.add_option("--log-dir", log_dir, "Folder for per-service logs and rendered profiles (default flydar-logs/<set file name>)");
   app.add_option("--duration", duration_s, "Stop the set after S seconds (default: run until stopped)")
@@ -65,6 +74,15 @@ int main_impl(int argc, char** argv) {
   render->add_option("--service", service, "Sets FLYDAR_SERVICE (the DDS Security identity)");
   render->add_option("--set", sets, "NAME=VALUE (before the environment)");
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
+  // --log-level goes to the services (unless a set's env gives them their own).
+  if (!common.log_level.empty()) {
+    try {
+      log::parse_level(common.log_level);
+    } catch (const std::invalid_argument&) {
+      throw cli::UsageError("--log-level: unknown level '" + common.log_level + "'");
+    }
+    ::setenv("FLYDAR_LOG_LEVEL", common.log_level.c_str(), 1);
+  }
 
   if (*render) {
     std::vector<std::pair<std::string, std::string>> vars;
