@@ -19,7 +19,7 @@
   <profiles>
     <transport_descriptors>
       <transport_descriptor>
-        <transport_id>flydar_udp</transport_id>
+        <transport_id>flydar_udp_client</transport_id>
         <type>UDPv4</type>
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
@@ -29,7 +29,7 @@
     <participant profile_name="flydar_discovery_client" is_default_profile="true">
       <rtps>
         <userTransports>
-          <transport_id>flydar_udp</transport_id>
+          <transport_id>flydar_udp_client</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <sendSocketBufferSize>4194304</sendSocketBufferSize>
@@ -62,14 +62,14 @@
          default heartbeat period is 3 s, so one lost packet would delay a reliable topic by
          seconds; 100 ms bounds the repair delay. The code sets everything else per topic
          (common/dds/src/qos.cpp) on top of these defaults. -->
-    <data_writer profile_name="flydar_writer_defaults" is_default_profile="true">
+    <data_writer profile_name="flydar_writer_defaults_client" is_default_profile="true">
       <times>
         <initialHeartbeatDelay><sec>0</sec><nanosec>10000000</nanosec></initialHeartbeatDelay>
         <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>5000000</nanosec></nackResponseDelay>
       </times>
     </data_writer>
-    <data_reader profile_name="flydar_reader_defaults" is_default_profile="true">
+    <data_reader profile_name="flydar_reader_defaults_client" is_default_profile="true">
       <times>
         <heartbeatResponseDelay><sec>0</sec><nanosec>5000000</nanosec></heartbeatResponseDelay>
       </times>
