@@ -37,7 +37,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools
   clang libclang-rt-14-dev
-  iproute2 nftables openssl procps socat
+  iproute2 nftables openssl procps socat systemd
 )
 # Node.js + npm (independent MCAP/Foxglove readers in tests): some machines carry a nodejs build
 # that bundles npm and conflicts with Debian's npm package, so only ask for them when absent.
