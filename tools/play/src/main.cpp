@@ -109,10 +109,12 @@ int run(const Options& o) {
     spdlog::debug("readers matched");
   }
 
-  const auto ack_timeout = std::chrono::milliseconds(static_cast<long>(o.ack_timeout_s * 1000));
   std::uint64_t ack_timeouts = 0;
   auto wait_acks = [&](Output& out) {
-    if (out.writer->matched() > 0 && !out.writer->wait_for_acknowledgments(ack_timeout)) {
+    // Stopped by a signal: a reader may be gone without the middleware knowing yet; wait briefly.
+    const double limit_s = shutdown::requested() ? std::min(1.0, o.ack_timeout_s) : o.ack_timeout_s;
+    const auto timeout = std::chrono::milliseconds(static_cast<long>(limit_s * 1000));
+    if (out.writer->matched() > 0 && !out.writer->wait_for_acknowledgments(timeout)) {
       ++ack_timeouts;
       node.health().drop(out.writer->topic() + ":ack_timeout");
     }
