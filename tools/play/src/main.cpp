@@ -14,6 +14,7 @@
 #include "flydar/common/time.hpp"
 #include "flydar/dds/node.hpp"
 #include "flydar/mcap/reader.hpp"
+#include "flydar/play/config.hpp"
 #include "flydar/play/schedule.hpp"
 #include "flydar/record/endpoints.hpp"
 
@@ -21,18 +22,9 @@ namespace flydar {
 namespace {
 using namespace std::chrono_literals;
 
-struct Options {
+struct Options : play::PlayConfig {
   cli::CommonOptions common;
   std::string file;
-  double rate = 1.0;
-  double start_s = 0.0;
-  double end_s = -1.0;
-  std::vector<std::string> topics;
-  bool loop = false;
-  bool fast = false;
-  int wait_readers = -1;   // -1: 1 with --fast, else 0
-  double wait_s = 10.0;
-  double ack_timeout_s = 10.0;
   bool quiet = false;
 };
 
@@ -173,16 +165,17 @@ int run(const Options& o) {
 
 int main_impl(int argc, char** argv) {
   Options o;
+  if (auto cfg = cli::find_config_path(argc, argv)) play::load_play_config(*cfg, o);
   CLI::App app{"Play an MCAP recording back onto the Flydar DDS topics", "flydar-play"};
   cli::add_common(app, o.common);
   app.add_option("file", o.file, "MCAP file (complete, or unfinished after a crash)")->required();
   app.add_option("--rate", o.rate, "Speed factor on the original timing (2 = twice as fast)")->capture_default_str();
   app.add_option("--start", o.start_s, "Start this many seconds after the first message")->capture_default_str();
-  app.add_option("--end", o.end_s, "Stop this many seconds after the first message (default: the end)");
+  app.add_option("--end", o.end_s, "Stop this many seconds after the first message (-1: the end)")->capture_default_str();
   app.add_option("--topics", o.topics, "Play only these topics (default: every Flydar topic in the file)");
   app.add_flag("--loop", o.loop, "Start over at the end, until SIGINT/SIGTERM");
   app.add_flag("--fast", o.fast, "Ignore the timing: as fast as reliable readers acknowledge");
-  app.add_option("--wait-readers", o.wait_readers, "Readers to wait for on each topic before playing (default: 1 with --fast, else 0)");
+  app.add_option("--wait-readers", o.wait_readers, "Readers to wait for on each topic before playing (-1: 1 with --fast, else 0)")->capture_default_str();
   app.add_option("--wait-s", o.wait_s, "How long to wait for them, s")->capture_default_str();
   app.add_option("--ack-timeout-s", o.ack_timeout_s, "Longest wait for acknowledgments, s")->capture_default_str();
   app.add_flag("--quiet", o.quiet, "No progress output");
