@@ -8,6 +8,16 @@ flydar_add_library(flydar_mcap
 
 flydar_add_gtest(mcap
   SOURCES src/records_test.cpp src/writer_reader_test.cpp src/corrupt_test.cpp src/recover_test.cpp
+          src/reader_fuzz.cpp
   DEPS flydar_mcap)
 
 flydar_add_bench(mcap SOURCES src/mcap_bench.cpp DEPS flydar_mcap)
+
+# libFuzzer target (clang): build/bin/fuzz-mcap-reader [corpus dir]
+if(FLYDAR_FUZZ)
+  add_executable(fuzz-mcap-reader src/reader_fuzz.cpp)
+  target_compile_definitions(fuzz-mcap-reader PRIVATE FLYDAR_FUZZ_MAIN)
+  target_compile_options(fuzz-mcap-reader PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz-mcap-reader PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz-mcap-reader PRIVATE flydar_mcap)
+endif()

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
 
 #include "codec.hpp"
 #include "flydar/mcap/reader.hpp"
+#include "reader_fuzz.hpp"
 #include "test_util.hpp"
 
 namespace flydar::mcap {
@@ -15,23 +17,6 @@ using test::read_all;
 using test::read_file;
 using test::temp_path;
 using test::write_file;
-
-// Reads everything a damaged file offers; returns the number of messages (or -1 if it refused).
-long read_tolerantly(const std::string& path) {
-  try {
-    Reader r(path);
-    (void)r.metadata();
-    (void)r.attachments();
-    long n = 0;
-    auto c = r.messages();
-    MessageView v;
-    while (c.next(v)) ++n;
-    (void)r.verify();
-    return n;
-  } catch (const FormatError&) {
-    return -1;
-  }
-}
 
 TEST(Corrupt, EveryTruncationKeepsTheCompleteChunks) {
   const std::string path = temp_path("full.mcap");
@@ -68,38 +53,53 @@ TEST(Corrupt, EveryTruncationKeepsTheCompleteChunks) {
   }
 }
 
-TEST(Corrupt, FlippedBytesNeverCrash) {
+TEST(Corrupt, FlippedBitsNeverCrashAndNeverInventMessages) {
   const std::string path = temp_path("src.mcap");
-  test::write_sample_file(path, 40);
+  const auto written = test::write_sample_file(path, 40);
+  std::set<std::pair<std::uint64_t, Bytes>> originals;
+  for (const auto& w : written) originals.insert({w.message.log_time, w.message.data});
   const Bytes full = read_file(path);
   const std::string bad = temp_path("bad.mcap");
   std::mt19937 rng(12345);
-  for (int trial = 0; trial < 400; ++trial) {
+  int refused = 0, yielded = 0;
+  for (int trial = 0; trial < 300; ++trial) {
     Bytes b = full;
     const int flips = 1 + trial % 4;
     for (int k = 0; k < flips; ++k) {
       std::uniform_int_distribution<std::size_t> pos(0, b.size() - 1);
       b[pos(rng)] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
     }
+    (void)read_everything(b);  // in memory, both ways: what the fuzz target does
     write_file(bad, b);
-    const long n = read_tolerantly(bad);
-    EXPECT_LE(n, 80) << "trial " << trial;
+    try {
+      Reader r(bad);
+      auto cursor = r.messages();
+      MessageView v;
+      while (cursor.next(v)) {
+        // CRCs cover every message byte: whatever comes out was written.
+        ASSERT_TRUE(originals.count({v.message.log_time, v.message.data})) << "trial " << trial;
+        ++yielded;
+      }
+    } catch (const FormatError&) {
+      ++refused;  // the flip hit the magic or the Header
+    }
   }
+  EXPECT_GT(yielded, 0);
+  EXPECT_LT(refused, 300);
 }
 
 TEST(Corrupt, RandomLengthsAndGarbageNeverCrashOrHang) {
-  const std::string bad = temp_path("garbage.mcap");
   std::mt19937 rng(777);
-  for (int trial = 0; trial < 200; ++trial) {
+  std::uint64_t total = 0;
+  for (int trial = 0; trial < 300; ++trial) {
     Bytes b(kMagic.begin(), kMagic.end());
     append_record(b, Header{"", "x"});
     const std::size_t n = rng() % 400;
     for (std::size_t i = 0; i < n; ++i) b.push_back(static_cast<std::uint8_t>(rng() % (trial % 2 ? 16 : 256)));
     if (trial % 3 == 0) b.insert(b.end(), kMagic.begin(), kMagic.end());
-    write_file(bad, b);
-    (void)read_tolerantly(bad);
+    total += read_everything(b);
   }
-  SUCCEED();
+  EXPECT_GT(total, 0u);
 }
 
 TEST(Corrupt, AChunkWithABadCrcIsSkippedAndReported) {

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -54,6 +55,8 @@ InputFile::InputFile(const std::string& path) : path_(path) {
   }
   size_ = static_cast<std::uint64_t>(st.st_size);
 }
+InputFile::InputFile(Bytes data, std::string name) : path_(std::move(name)), size_(data.size()), memory_(std::move(data)) {}
+
 InputFile::~InputFile() {
   if (fd_ >= 0) ::close(fd_);
 }
@@ -61,6 +64,10 @@ void InputFile::read_into(std::uint64_t offset, std::uint8_t* out, std::uint64_t
   if (offset > size_ || n > size_ - offset) {
     throw FormatError("read of " + std::to_string(n) + " bytes at offset " + std::to_string(offset) +
                       " runs past the end of " + path_ + " (" + std::to_string(size_) + " bytes)");
+  }
+  if (fd_ < 0) {
+    std::copy_n(memory_.data() + offset, n, out);
+    return;
   }
   std::uint64_t done = 0;
   while (done < n) {

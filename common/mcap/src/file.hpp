@@ -24,9 +24,11 @@ class OutputFile {
   int fd_ = -1;
 };
 
+// A file, or bytes in memory (for fuzzing and tests).
 class InputFile {
  public:
   explicit InputFile(const std::string& path);
+  InputFile(Bytes data, std::string name);
   ~InputFile();
   InputFile(const InputFile&) = delete;
   InputFile& operator=(const InputFile&) = delete;
@@ -40,6 +42,7 @@ class InputFile {
   std::string path_;
   int fd_ = -1;
   std::uint64_t size_ = 0;
+  Bytes memory_;  // used when fd_ < 0
 };
 
 }  // namespace flydar::mcap::detail

@@ -101,6 +101,7 @@ struct Reader::Impl : Contents {
   mutable std::vector<std::string> problems;
 
   Impl(const std::string& path, const ReaderOptions& o) : file(path), options(o) {}
+  Impl(Bytes data, const ReaderOptions& o, const std::string& name) : file(std::move(data), name), options(o) {}
 
   // Reads one record's prefix and content at `pos`; throws FormatError if it is not all there.
   std::pair<std::uint8_t, Bytes> read_record(std::uint64_t pos) const {
@@ -510,6 +511,10 @@ bool MessageCursor::next(MessageView& out) {
 
 Reader::Reader(const std::string& path, const ReaderOptions& options)
     : impl_(std::make_unique<Impl>(path, options)) {
+  impl_->open();
+}
+Reader::Reader(Bytes data, const ReaderOptions& options, const std::string& name)
+    : impl_(std::make_unique<Impl>(std::move(data), options, name)) {
   impl_->open();
 }
 Reader::~Reader() = default;

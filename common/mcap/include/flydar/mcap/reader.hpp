@@ -73,6 +73,8 @@ class Reader {
   // Throws std::runtime_error if the file cannot be opened, FormatError if it is not MCAP at all
   // (no leading magic or Header).
   explicit Reader(const std::string& path, const ReaderOptions& options = {});
+  // The same on bytes in memory (`name` stands for the path in messages).
+  Reader(Bytes data, const ReaderOptions& options, const std::string& name = "<memory>");
   ~Reader();
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
