@@ -1,5 +1,5 @@
-// An MCAP file written by flydar_mcap, read by an independent implementation: the MCAP project's
-// TypeScript reader (@mcap/core) and Foxglove's OMG IDL CDR decoder (@foxglove/omgidl-parser,
+// An MCAP file written by flydar-record's core (flydar_mcap underneath), read by an independent
+// implementation: the MCAP project's TypeScript reader (@mcap/core) and Foxglove's OMG IDL CDR decoder (@foxglove/omgidl-parser,
 // @foxglove/omgidl-serialization), installed by this test's set-up with npm into the build tree.
 // The file holds CDR samples serialised by Fast DDS's generated types and the embedded IDL
 // schemas; the reader must decode every field of the checked messages to the values written.
@@ -19,9 +19,8 @@
 #include "RatePubSubTypes.h"
 #include "ScanPubSubTypes.h"
 #include "SlamPubSubTypes.h"
-#include "flydar/mcap/writer.hpp"
 #include "flydar/record/cdr.hpp"
-#include "flydar/record/schema.hpp"
+#include "flydar/record/recording.hpp"
 #include "json.hpp"
 
 namespace flydar {
@@ -268,30 +267,30 @@ Json health_json(const msg::Health& h) {
               {"rss_mb", num(h.rss_mb())}});
 }
 
-// Writes a recording of every kind above; returns the expected-values JSON for the reader.
+// Writes a recording of every kind above through flydar-record's core (the same schemas,
+// channels, chunking, queue and metadata as the recorder); returns the expected-values JSON.
 Json write_recording(const std::string& path, mcap::Compression compression) {
-  mcap::WriterOptions o;
-  o.compression = compression;
-  o.chunk_size_bytes = 4096;
-  mcap::Writer w(path, o);
+  record::RecordingConfig config;
+  config.output_path = path;
+  config.compression = compression;
+  config.chunk_size_kib = 4;
+  config.fsync = false;
+  record::Recording rec(config, {{"host", "test-host"}, {"command_line", "independent_reader_test"}});
   std::map<std::string, int> counts;
   std::vector<Json> checked;
   std::uint64_t log_time = 1'700'000'000'000'000'000ull;
 
   auto add = [&](const std::string& topic, const std::string& type, int n, auto make, auto to_json, auto serialise,
                  std::vector<int> check) {
-    const std::string idl = record::omgidl_schema_text(type);  // what flydar-record stores
-    ASSERT_FALSE(idl.empty()) << type;
-    const auto schema = w.add_schema(type, "omgidl",
-                                     mcap::ByteSpan(reinterpret_cast<const std::uint8_t*>(idl.data()), idl.size()));
-    const auto channel = w.add_channel(schema, topic, "cdr");
+    rec.add_topic(topic, type);
     for (int i = 0; i < n; ++i) {
       const auto sample = make(static_cast<std::uint32_t>(i));
       const auto bytes = serialise(sample);
       ASSERT_FALSE(bytes.empty());
       ASSERT_EQ(bytes[1], 0x01) << "CDR little-endian encapsulation";
       log_time += 1'000'000;
-      w.write(channel, static_cast<std::uint32_t>(i), log_time, log_time - 500, bytes);
+      ASSERT_TRUE(rec.push(topic, bytes, static_cast<std::int64_t>(log_time), static_cast<std::int64_t>(log_time - 500)));
+      if (i % 16 == 15) rec.drain(static_cast<std::int64_t>(log_time));
       if (std::find(check.begin(), check.end(), i) != check.end()) {
         checked.push_back(obj({{"topic", str(topic)}, {"index", num(static_cast<std::int64_t>(i))},
                                {"log_time", u64(log_time)}, {"fields", to_json(sample)}}));
@@ -311,8 +310,7 @@ Json write_recording(const std::string& path, mcap::Compression compression) {
       [](const auto& s) { return record::to_cdr<msg::OccupancyGridPubSubType>(s); }, {0, 4});
   add("flydar/health", "flydar::msg::Health", 6, health, health_json,
       [](const auto& s) { return record::to_cdr<msg::HealthPubSubType>(s); }, {0, 1});
-  w.add_metadata({"flydar.recording", {{"host", "test-host"}, {"command_line", "independent_reader_test"}}});
-  w.close();
+  rec.finish();
 
   std::vector<std::pair<std::string, Json>> topics;
   int total = 0;
@@ -322,7 +320,9 @@ Json write_recording(const std::string& path, mcap::Compression compression) {
   }
   return obj({{"message_count", num(static_cast<std::int64_t>(total))},
               {"topics", obj(topics)},
-              {"metadata", obj({{"flydar.recording", obj({{"host", str("test-host")}})}})},
+              {"metadata", obj({{"flydar.recording", obj({{"host", str("test-host")}})},
+                                {"flydar.counters", obj({{"flydar/imu.written", str("400")},
+                                                         {"flydar/map.dropped", str("0")}})}})},
               {"messages", arr(checked)}});
 }
 
