@@ -1,6 +1,7 @@
 // An MCAP file written by flydar-record's core (flydar_mcap underneath), read by an independent
-// implementation: the MCAP project's TypeScript reader (@mcap/core) and Foxglove's OMG IDL CDR decoder (@foxglove/omgidl-parser,
-// @foxglove/omgidl-serialization), installed by this test's set-up with npm into the build tree.
+// implementation: the MCAP project's TypeScript reader (@mcap/core) and Foxglove's OMG IDL CDR
+// decoder (@foxglove/omgidl-parser, @foxglove/omgidl-serialization), installed by this test's
+// set-up with npm into the build tree.
 // The file holds CDR samples serialised by Fast DDS's generated types and the embedded IDL
 // schemas; the reader must decode every field of the checked messages to the values written.
 #include <gtest/gtest.h>
