@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <fcntl.h>
+#include <sys/file.h>
 
 #include <atomic>
 #include <cstring>
@@ -137,6 +138,24 @@ std::string bin_path(const std::string& name) {
   return base + "/bin/" + name;
 }
 
-int unique_domain() { return 100 + static_cast<int>(getpid() % 120); }
+int unique_domain() {
+  // pid % 120 alone collides now and then (threads take pids too, so two test processes of one
+  // ctest -j run can land 120 apart). Each domain is claimed with an flock held until this process
+  // exits, starting the search at pid % 120.
+  static const int domain = [] {
+    const int first = static_cast<int>(getpid() % 120);
+    for (int k = 0; k < 120; ++k) {
+      const int d = 100 + (first + k) % 120;
+      const std::string name = "flydar-dds-domain-" + std::to_string(d) + ".lock";
+      const std::string path = (std::filesystem::temp_directory_path() / name).string();
+      const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+      if (fd < 0) continue;
+      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return d;  // fd stays open: the claim lasts
+      ::close(fd);
+    }
+    return 100 + first;
+  }();
+  return domain;
+}
 
 }  // namespace flydar::testing

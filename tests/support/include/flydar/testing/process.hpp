@@ -41,7 +41,8 @@ class ChildProcess {
 
 // build/bin/<name> (tests run with the build dir as working directory; FLYDAR_BINARY_DIR wins).
 std::string bin_path(const std::string& name);
-// A DDS domain id unique to this test process (100..219), so concurrent tests never interfere.
+// A DDS domain id unique to this test process (100..219, claimed with a lock file in the temporary
+// directory for the life of the process), so concurrent tests never interfere.
 int unique_domain();
 // A fresh temporary directory for this test (removed by the caller or left for inspection).
 std::string temp_dir(const std::string& tag);
