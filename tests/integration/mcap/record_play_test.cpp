@@ -94,9 +94,12 @@ TEST(RecordPlay, RecordPlayRecordYieldsIdenticalMessages) {
   const auto ma = messages_by_topic(ra), mb = messages_by_topic(rb);
   for (const auto& topic : kNonHealthTopics) {
     ASSERT_TRUE(ma.count(topic)) << topic;
-    EXPECT_EQ(ma.at(topic).size(), 8u) << topic;
     ASSERT_TRUE(mb.count(topic)) << topic;
-    EXPECT_EQ(ma.at(topic), mb.at(topic)) << topic;
+    const auto& first = ma.at(topic);
+    const auto& second = mb.at(topic);
+    EXPECT_EQ(first.size(), 8u) << topic << "\n" << rec_a.stderr_text();
+    ASSERT_EQ(first.size(), second.size()) << topic << "\n" << rec_b.stderr_text() << play.stderr_text();
+    for (std::size_t i = 0; i < first.size(); ++i) EXPECT_TRUE(first[i] == second[i]) << topic << " message " << i << " differs";
   }
   EXPECT_EQ(mb.count("flydar/health"), 0u);
   const auto cb = counters(rb);
