@@ -15,11 +15,11 @@ void put_u8(Bytes& out, std::uint8_t v);
 void put_u16(Bytes& out, std::uint16_t v);
 void put_u32(Bytes& out, std::uint32_t v);
 void put_u64(Bytes& out, std::uint64_t v);
-void put_string(Bytes& out, std::string_view s);          // u32 length + bytes
-void put_bytes_u32(Bytes& out, ByteSpan b);               // u32 length + bytes
-void put_bytes_u64(Bytes& out, ByteSpan b);               // u64 length + bytes
+void put_string(Bytes& out, std::string_view s);  // u32 length + bytes
+void put_bytes_u32(Bytes& out, ByteSpan b);       // u32 length + bytes
+void put_bytes_u64(Bytes& out, ByteSpan b);       // u64 length + bytes
 void put_raw(Bytes& out, ByteSpan b);
-void put_string_map(Bytes& out, const KeyValues& m);      // u32 byte length + (string, string)...
+void put_string_map(Bytes& out, const KeyValues& m);  // u32 byte length + (string, string)...
 void put_u16_u64_map(Bytes& out, const std::map<std::uint16_t, std::uint64_t>& m);
 // Overwrites 8 bytes at `at` with v (for lengths known only after the content).
 void patch_u64(Bytes& out, std::size_t at, std::uint64_t v);

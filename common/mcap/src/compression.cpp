@@ -29,8 +29,8 @@ Bytes zstd_compress(ByteSpan data, int level) {
 
 Bytes zstd_decompress(ByteSpan data, std::uint64_t expected_size, std::uint64_t max_size) {
   if (expected_size > max_size) {
-    throw FormatError("zstd chunk claims " + std::to_string(expected_size) + " uncompressed bytes, more than the limit of " +
-                      std::to_string(max_size));
+    throw FormatError("zstd chunk claims " + std::to_string(expected_size) +
+                      " uncompressed bytes, more than the limit of " + std::to_string(max_size));
   }
   const unsigned long long frame_size = ZSTD_getFrameContentSize(data.data(), data.size());
   if (frame_size == ZSTD_CONTENTSIZE_ERROR) throw FormatError("chunk records are not a zstd frame");
@@ -42,7 +42,8 @@ Bytes zstd_decompress(ByteSpan data, std::uint64_t expected_size, std::uint64_t 
   const std::size_t n = ZSTD_decompress(out.data(), out.size(), data.data(), data.size());
   if (ZSTD_isError(n)) throw FormatError(std::string("zstd decompression failed: ") + ZSTD_getErrorName(n));
   if (n != expected_size) {
-    throw FormatError("zstd chunk inflated to " + std::to_string(n) + " bytes, expected " + std::to_string(expected_size));
+    throw FormatError("zstd chunk inflated to " + std::to_string(n) + " bytes, expected " +
+                      std::to_string(expected_size));
   }
   return out;
 }

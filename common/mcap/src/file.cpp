@@ -55,7 +55,8 @@ InputFile::InputFile(const std::string& path) : path_(path) {
   }
   size_ = static_cast<std::uint64_t>(st.st_size);
 }
-InputFile::InputFile(Bytes data, std::string name) : path_(std::move(name)), size_(data.size()), memory_(std::move(data)) {}
+InputFile::InputFile(Bytes data, std::string name)
+    : path_(std::move(name)), size_(data.size()), memory_(std::move(data)) {}
 
 InputFile::~InputFile() {
   if (fd_ >= 0) ::close(fd_);

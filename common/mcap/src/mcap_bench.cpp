@@ -28,7 +28,8 @@ std::vector<Msg> make_messages(int n) {
     const std::uint16_t ch = k < 14 ? 1 : (k < 19 ? 2 : 3);
     Bytes d(ch == 1 ? 120 : (ch == 2 ? 110 : 2400));
     // Sensor-like content: slowly varying doubles, some noise.
-    for (std::size_t j = 0; j < d.size(); ++j) d[j] = static_cast<std::uint8_t>(j % 8 < 5 ? (i >> (j % 3)) : rng() & 0x0F);
+    for (std::size_t j = 0; j < d.size(); ++j)
+      d[j] = static_cast<std::uint8_t>(j % 8 < 5 ? (i >> (j % 3)) : rng() & 0x0F);
     out.push_back({ch, std::move(d)});
   }
   return out;

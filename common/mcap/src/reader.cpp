@@ -25,9 +25,9 @@ struct Region {
   std::uint64_t length = 0;      // bytes, prefixes included
   std::uint64_t start_time = 0;  // earliest log_time
   std::uint64_t end_time = 0;
-  std::set<std::uint16_t> channels;         // channels with messages here (empty: unknown)
-  std::optional<ChunkIndex> index;          // the summary's chunk index (indexed files)
-  bool bad = false;                         // failed in the scan: skipped
+  std::set<std::uint16_t> channels;  // channels with messages here (empty: unknown)
+  std::optional<ChunkIndex> index;   // the summary's chunk index (indexed files)
+  bool bad = false;                  // failed in the scan: skipped
 };
 
 // Calls fn(opcode, content, offset_in_buffer) for each record of a buffer of records (a
@@ -118,7 +118,8 @@ struct Reader::Impl : Contents {
     if (file.size() < kMagic.size() || file.read(0, kMagic.size()) != Bytes(kMagic.begin(), kMagic.end())) {
       throw FormatError(file.path() + " is not an MCAP file (no leading magic bytes)");
     }
-    if (file.size() < kMagic.size() + kRecordPrefixBytes) throw FormatError(file.path() + ": file ends before its Header");
+    if (file.size() < kMagic.size() + kRecordPrefixBytes)
+      throw FormatError(file.path() + ": file ends before its Header");
     auto [op, content] = read_record(kMagic.size());
     if (op != 0x01) throw FormatError(file.path() + ": first record is " + opcode_name(op) + ", not a Header");
     header = std::get<Header>(parse_record(op, content));
@@ -156,7 +157,8 @@ struct Reader::Impl : Contents {
     }
     if (footer.summary_offset_start != 0 &&
         (footer.summary_offset_start < footer.summary_start || footer.summary_offset_start > footer_at)) {
-      throw FormatError("summary_offset_start " + std::to_string(footer.summary_offset_start) + " lies outside the summary");
+      throw FormatError("summary_offset_start " + std::to_string(footer.summary_offset_start) +
+                        " lies outside the summary");
     }
     const std::uint64_t len = footer_at - footer.summary_start;
     if (len > options.max_record_bytes) throw FormatError("summary section larger than the record limit");
@@ -183,17 +185,33 @@ struct Reader::Impl : Contents {
           channels.insert_or_assign(c.id, std::move(c));
           break;
         }
-        case 0x08: chunk_indexes.push_back(std::get<ChunkIndex>(parse_record(op, content))); break;
-        case 0x0A: attachment_indexes.push_back(std::get<AttachmentIndex>(parse_record(op, content))); break;
+        case 0x08:
+          chunk_indexes.push_back(std::get<ChunkIndex>(parse_record(op, content)));
+          break;
+        case 0x0A:
+          attachment_indexes.push_back(std::get<AttachmentIndex>(parse_record(op, content)));
+          break;
         case 0x0B:
           stats = std::get<Statistics>(parse_record(op, content));
           have_stats = true;
           break;
-        case 0x0D: metadata_indexes.push_back(std::get<MetadataIndex>(parse_record(op, content))); break;
-        case 0x0E: (void)parse_record(op, content); break;
-        case 0x01: case 0x02: case 0x05: case 0x06: case 0x07: case 0x09: case 0x0C: case 0x0F:
+        case 0x0D:
+          metadata_indexes.push_back(std::get<MetadataIndex>(parse_record(op, content)));
+          break;
+        case 0x0E:
+          (void)parse_record(op, content);
+          break;
+        case 0x01:
+        case 0x02:
+        case 0x05:
+        case 0x06:
+        case 0x07:
+        case 0x09:
+        case 0x0C:
+        case 0x0F:
           throw FormatError(opcode_name(op) + " record is not allowed in the summary section");
-        default: break;  // unknown (extension) records are skipped
+        default:
+          break;  // unknown (extension) records are skipped
       }
     });
     const std::uint64_t data_limit = footer.summary_start - kDataEndBytes;
@@ -203,7 +221,8 @@ struct Reader::Impl : Contents {
         throw FormatError("chunk index points outside the data section" + at(ci.chunk_start_offset));
       }
       for (const auto& [channel, off] : ci.message_index_offsets) {
-        if (!channels.count(channel)) throw FormatError("chunk index names channel " + std::to_string(channel) + " the summary lacks");
+        if (!channels.count(channel))
+          throw FormatError("chunk index names channel " + std::to_string(channel) + " the summary lacks");
         (void)off;
       }
       Region r;
@@ -223,7 +242,8 @@ struct Reader::Impl : Contents {
       stats.metadata_count = static_cast<std::uint32_t>(metadata_indexes.size());
       stats.attachment_count = static_cast<std::uint32_t>(attachment_indexes.size());
       for (const auto& r : regions) {
-        if (stats.message_start_time == 0 || r.start_time < stats.message_start_time) stats.message_start_time = r.start_time;
+        if (stats.message_start_time == 0 || r.start_time < stats.message_start_time)
+          stats.message_start_time = r.start_time;
         stats.message_end_time = std::max(stats.message_end_time, r.end_time);
       }
     }
@@ -236,13 +256,15 @@ struct Reader::Impl : Contents {
     if (schema.id == 0) return;
     auto [it, inserted] = s.schemas.emplace(schema.id, schema);
     if (!inserted && !(it->second == schema)) {
-      s.problems.push_back("schema " + std::to_string(schema.id) + " redefined differently" + at(pos) + "; kept the first");
+      s.problems.push_back("schema " + std::to_string(schema.id) + " redefined differently" + at(pos) +
+                           "; kept the first");
     }
   }
   void add_channel(ScanResult& s, Channel channel, std::uint64_t pos) const {
     auto [it, inserted] = s.channels.emplace(channel.id, channel);
     if (!inserted && !(it->second == channel)) {
-      s.problems.push_back("channel " + std::to_string(channel.id) + " redefined differently" + at(pos) + "; kept the first");
+      s.problems.push_back("channel " + std::to_string(channel.id) + " redefined differently" + at(pos) +
+                           "; kept the first");
     }
   }
   static void count_message(ScanResult& s, Region& region, const Message& m) {
@@ -275,8 +297,8 @@ struct Reader::Impl : Contents {
         break;
       }
       if (size - pos < kRecordPrefixBytes) {
-        s.problems.push_back("the file ends inside a record prefix" + at(pos) + " (unfinished file): " +
-                             std::to_string(size - pos) + " bytes ignored");
+        s.problems.push_back("the file ends inside a record prefix" + at(pos) +
+                             " (unfinished file): " + std::to_string(size - pos) + " bytes ignored");
         break;
       }
       const Bytes prefix = file.read(pos, kRecordPrefixBytes);
@@ -284,8 +306,9 @@ struct Reader::Impl : Contents {
       const std::uint64_t len = codec::get_u64(prefix.data() + 1);
       const std::uint64_t left = size - pos - kRecordPrefixBytes;
       if (len > left) {
-        s.problems.push_back(opcode_name(op) + " record" + at(pos) + " claims " + std::to_string(len) + " bytes, only " +
-                             std::to_string(left) + " remain (unfinished file): the scan stops there");
+        s.problems.push_back(opcode_name(op) + " record" + at(pos) + " claims " + std::to_string(len) +
+                             " bytes, only " + std::to_string(left) +
+                             " remain (unfinished file): the scan stops there");
         break;
       }
       if (len > options.max_record_bytes) {
@@ -328,9 +351,12 @@ struct Reader::Impl : Contents {
               ci.uncompressed_size = view.uncompressed_size;
               const Bytes records = decode_chunk(view, options);
               for_each_record(records, "chunk" + at(pos), [&](std::uint8_t iop, ByteSpan ic, std::uint64_t ipos) {
-                if (iop == 0x03) add_schema(s, std::get<Schema>(parse_record(iop, ic)), pos);
-                else if (iop == 0x04) add_channel(s, std::get<Channel>(parse_record(iop, ic)), pos);
-                else if (iop == 0x05) count_message(s, region, parse_message_record(ic));
+                if (iop == 0x03)
+                  add_schema(s, std::get<Schema>(parse_record(iop, ic)), pos);
+                else if (iop == 0x04)
+                  add_channel(s, std::get<Channel>(parse_record(iop, ic)), pos);
+                else if (iop == 0x05)
+                  count_message(s, region, parse_message_record(ic));
                 (void)ipos;
               });
             } catch (const FormatError& e) {
@@ -346,8 +372,12 @@ struct Reader::Impl : Contents {
             ++s.stats.chunk_count;
             break;
           }
-          case 0x03: add_schema(s, std::get<Schema>(parse_record(op, content)), pos); break;
-          case 0x04: add_channel(s, std::get<Channel>(parse_record(op, content)), pos); break;
+          case 0x03:
+            add_schema(s, std::get<Schema>(parse_record(op, content)), pos);
+            break;
+          case 0x04:
+            add_channel(s, std::get<Channel>(parse_record(op, content)), pos);
+            break;
           case 0x05: {
             if (!loose) {
               loose = Region{};
@@ -360,7 +390,8 @@ struct Reader::Impl : Contents {
           }
           case 0x09: {
             const Attachment a = std::get<Attachment>(parse_record(op, content));
-            s.attachment_indexes.push_back({pos, record_length, a.log_time, a.create_time, a.data.size(), a.name, a.media_type});
+            s.attachment_indexes.push_back(
+                {pos, record_length, a.log_time, a.create_time, a.data.size(), a.name, a.media_type});
             ++s.stats.attachment_count;
             break;
           }
@@ -370,7 +401,8 @@ struct Reader::Impl : Contents {
             ++s.stats.metadata_count;
             break;
           }
-          default: break;  // MessageIndex (rebuilt as needed), unknown extension records
+          default:
+            break;  // MessageIndex (rebuilt as needed), unknown extension records
         }
       } catch (const FormatError& e) {
         s.problems.push_back(opcode_name(op) + " record" + at(pos) + " skipped: " + e.what());
@@ -384,7 +416,8 @@ struct Reader::Impl : Contents {
   }
 
   // Messages of one region that pass the filter, in file order (or index order).
-  std::vector<Message> load_region(const Region& r, const MessageFilter& f, const std::set<std::uint16_t>* wanted) const {
+  std::vector<Message> load_region(const Region& r, const MessageFilter& f,
+                                   const std::set<std::uint16_t>* wanted) const {
     std::vector<Message> out;
     auto keep = [&](std::uint16_t channel, std::uint64_t t) {
       return t >= f.start_time && t <= f.end_time && (!wanted || wanted->count(channel));
@@ -466,7 +499,8 @@ struct MessageCursor::Impl {
       msgs = reader->load_region(r, filter, wanted ? &*wanted : nullptr);
     } catch (const FormatError& e) {
       if (!reader->options.tolerate_bad_chunks) throw;
-      reader->problems.push_back(std::string(r.is_chunk ? "chunk" : "records") + at(r.offset) + " skipped: " + e.what());
+      reader->problems.push_back(std::string(r.is_chunk ? "chunk" : "records") + at(r.offset) +
+                                 " skipped: " + e.what());
       return;
     }
     for (auto& m : msgs) {
@@ -509,8 +543,7 @@ bool MessageCursor::next(MessageView& out) {
 
 // ---- reader ----
 
-Reader::Reader(const std::string& path, const ReaderOptions& options)
-    : impl_(std::make_unique<Impl>(path, options)) {
+Reader::Reader(const std::string& path, const ReaderOptions& options) : impl_(std::make_unique<Impl>(path, options)) {
   impl_->open();
 }
 Reader::Reader(Bytes data, const ReaderOptions& options, const std::string& name)
@@ -582,8 +615,9 @@ MessageCursor Reader::messages(const MessageFilter& filter) const {
   for (const auto& r : impl_->regions) {
     if (r.bad) continue;
     if (r.end_time < filter.start_time || r.start_time > filter.end_time) continue;
-    if (c->wanted && !r.channels.empty() &&
-        std::none_of(r.channels.begin(), r.channels.end(), [&](std::uint16_t id) { return c->wanted->count(id) > 0; })) {
+    if (c->wanted && !r.channels.empty() && std::none_of(r.channels.begin(), r.channels.end(), [&](std::uint16_t id) {
+          return c->wanted->count(id) > 0;
+        })) {
       continue;
     }
     c->regions.push_back(&r);

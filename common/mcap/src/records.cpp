@@ -189,7 +189,8 @@ MessageIndex parse_message_index(ByteReader& r) {
   MessageIndex mi;
   mi.channel_id = r.u16("channel_id");
   const std::uint32_t n = r.u32("records");
-  if (n % 16 != 0) throw FormatError("MessageIndex record: records array length " + std::to_string(n) + " is not a multiple of 16");
+  if (n % 16 != 0)
+    throw FormatError("MessageIndex record: records array length " + std::to_string(n) + " is not a multiple of 16");
   if (n > r.remaining()) throw FormatError("MessageIndex record: records array runs past the record");
   mi.records.reserve(n / 16);
   for (std::uint32_t i = 0; i < n / 16; ++i) {
@@ -296,30 +297,46 @@ Record parse_record(std::uint8_t opcode, ByteSpan content) {
   const std::string what = opcode_name(opcode) + " record";
   ByteReader r(content, what);
   switch (opcode) {
-    case 0x01: return parse_header(r);
-    case 0x02: return parse_footer(r);
-    case 0x03: return parse_schema(r);
-    case 0x04: return parse_channel(r);
-    case 0x05: return parse_message(r);
-    case 0x06: return parse_chunk(r);
-    case 0x07: return parse_message_index(r);
-    case 0x08: return parse_chunk_index(r);
-    case 0x09: return parse_attachment(r);
-    case 0x0A: return parse_attachment_index(r);
-    case 0x0B: return parse_statistics(r);
-    case 0x0C: return parse_metadata(r);
-    case 0x0D: return parse_metadata_index(r);
-    case 0x0E: return parse_summary_offset(r);
-    case 0x0F: return DataEnd{r.u32("data_section_crc")};
-    default: return UnknownRecord{opcode, Bytes(content.begin(), content.end())};
+    case 0x01:
+      return parse_header(r);
+    case 0x02:
+      return parse_footer(r);
+    case 0x03:
+      return parse_schema(r);
+    case 0x04:
+      return parse_channel(r);
+    case 0x05:
+      return parse_message(r);
+    case 0x06:
+      return parse_chunk(r);
+    case 0x07:
+      return parse_message_index(r);
+    case 0x08:
+      return parse_chunk_index(r);
+    case 0x09:
+      return parse_attachment(r);
+    case 0x0A:
+      return parse_attachment_index(r);
+    case 0x0B:
+      return parse_statistics(r);
+    case 0x0C:
+      return parse_metadata(r);
+    case 0x0D:
+      return parse_metadata_index(r);
+    case 0x0E:
+      return parse_summary_offset(r);
+    case 0x0F:
+      return DataEnd{r.u32("data_section_crc")};
+    default:
+      return UnknownRecord{opcode, Bytes(content.begin(), content.end())};
   }
 }
 
 std::string opcode_name(std::uint8_t opcode) {
-  static constexpr const char* kNames[] = {"",           "Header",          "Footer",     "Schema",
-                                           "Channel",    "Message",         "Chunk",      "MessageIndex",
-                                           "ChunkIndex", "Attachment",      "AttachmentIndex", "Statistics",
-                                           "Metadata",   "MetadataIndex",   "SummaryOffset",   "DataEnd"};
+  static constexpr const char* kNames[] = {"",           "Header",        "Footer",          "Schema",
+                                           "Channel",    "Message",       "Chunk",           "MessageIndex",
+                                           "ChunkIndex", "Attachment",    "AttachmentIndex", "Statistics",
+                                           "Metadata",   "MetadataIndex", "SummaryOffset",   "DataEnd"};
   if (opcode >= 0x01 && opcode <= 0x0F) return kNames[opcode];
   char buf[24];
   std::snprintf(buf, sizeof buf, "opcode 0x%02x", opcode);

@@ -17,7 +17,8 @@ RecoverResult recover(const std::string& input_path, const std::string& output_p
   for (const auto& [id, s] : in.schemas()) schema_ids[id] = out.add_schema(s.name, s.encoding, s.data);
   for (const auto& [id, c] : in.channels()) {
     const auto sid = schema_ids.find(c.schema_id);
-    channel_ids[id] = out.add_channel(sid == schema_ids.end() ? 0 : sid->second, c.topic, c.message_encoding, c.metadata);
+    channel_ids[id] =
+        out.add_channel(sid == schema_ids.end() ? 0 : sid->second, c.topic, c.message_encoding, c.metadata);
   }
   for (const auto& m : in.metadata()) out.add_metadata(m);
   for (const auto& a : in.attachments()) out.add_attachment(a);

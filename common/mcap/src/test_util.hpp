@@ -14,8 +14,8 @@ namespace flydar::mcap::test {
 
 inline std::string temp_path(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
-                                    ("flydar_mcap_" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / ("flydar_mcap_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::string file = std::string(info->test_suite_name()) + "." + info->name() + "." + name;
   for (char& c : file) c = c == '/' ? '_' : c;

@@ -13,15 +13,15 @@ struct Writer::Impl {
   WriterOptions options;
   detail::OutputFile file;
   bool open = true;
-  std::uint64_t offset = 0;       // bytes written so far
-  std::uint32_t data_crc = 0;     // running CRC of everything up to DataEnd
+  std::uint64_t offset = 0;    // bytes written so far
+  std::uint32_t data_crc = 0;  // running CRC of everything up to DataEnd
 
   std::vector<Schema> schemas;    // id = index + 1
   std::vector<Channel> channels;  // id = index + 1
   std::vector<bool> schema_written;
   std::vector<bool> channel_written;
 
-  Bytes chunk;                    // uncompressed records of the current chunk
+  Bytes chunk;  // uncompressed records of the current chunk
   std::uint64_t chunk_start = 0, chunk_end = 0;
   bool chunk_has_messages = false;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index;
@@ -70,8 +70,7 @@ struct Writer::Impl {
     ci.compressed_size = rec.records.size();
     ci.uncompressed_size = rec.uncompressed_size;
     for (auto& [channel, entries] : chunk_index) {
-      std::stable_sort(entries.begin(), entries.end(),
-                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       ci.message_index_offsets[channel] = offset + out.size();
       append_record(out, MessageIndex{channel, entries});
     }
@@ -96,12 +95,22 @@ struct Writer::Impl {
       fill();
       if (summary.size() > begin) groups.push_back({opcode, summary_start + begin, summary.size() - begin});
     };
-    group(0x03, [&] { for (const auto& s : schemas) append_record(summary, s); });
-    group(0x04, [&] { for (const auto& c : channels) append_record(summary, c); });
+    group(0x03, [&] {
+      for (const auto& s : schemas) append_record(summary, s);
+    });
+    group(0x04, [&] {
+      for (const auto& c : channels) append_record(summary, c);
+    });
     group(0x0B, [&] { append_record(summary, stats); });
-    group(0x08, [&] { for (const auto& ci : chunk_indexes) append_record(summary, ci); });
-    group(0x0A, [&] { for (const auto& ai : attachment_indexes) append_record(summary, ai); });
-    group(0x0D, [&] { for (const auto& mi : metadata_indexes) append_record(summary, mi); });
+    group(0x08, [&] {
+      for (const auto& ci : chunk_indexes) append_record(summary, ci);
+    });
+    group(0x0A, [&] {
+      for (const auto& ai : attachment_indexes) append_record(summary, ai);
+    });
+    group(0x0D, [&] {
+      for (const auto& mi : metadata_indexes) append_record(summary, mi);
+    });
     const std::uint64_t summary_offset_start = summary_start + summary.size();
     for (const auto& g : groups) append_record(summary, g);
 
@@ -121,8 +130,7 @@ struct Writer::Impl {
   }
 };
 
-Writer::Writer(const std::string& path, const WriterOptions& options)
-    : impl_(std::make_unique<Impl>(path, options)) {
+Writer::Writer(const std::string& path, const WriterOptions& options) : impl_(std::make_unique<Impl>(path, options)) {
   if (options.zstd_level < 1 || options.zstd_level > 19) throw std::invalid_argument("zstd level must be 1..19");
   Bytes head(kMagic.begin(), kMagic.end());
   append_record(head, Header{options.profile, options.library});
@@ -140,7 +148,8 @@ Writer::~Writer() {
 std::uint16_t Writer::add_schema(const std::string& name, const std::string& encoding, ByteSpan data) {
   auto& s = impl_->schemas;
   for (const auto& existing : s) {
-    if (existing.name == name && existing.encoding == encoding && std::equal(existing.data.begin(), existing.data.end(), data.begin(), data.end())) {
+    if (existing.name == name && existing.encoding == encoding &&
+        std::equal(existing.data.begin(), existing.data.end(), data.begin(), data.end())) {
       return existing.id;
     }
   }
@@ -168,8 +177,8 @@ std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& to
   return c.back().id;
 }
 
-void Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time,
-                   std::uint64_t publish_time, ByteSpan data) {
+void Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time, std::uint64_t publish_time,
+                   ByteSpan data) {
   Impl& m = *impl_;
   if (!m.open) throw std::logic_error("MCAP writer already closed");
   if (channel_id == 0 || channel_id > m.channels.size()) {
@@ -219,7 +228,8 @@ void Writer::add_attachment(const Attachment& attachment) {
   a.crc = crc32(attachment_crc_input(a));
   Bytes rec;
   append_record(rec, a);
-  m.attachment_indexes.push_back({m.offset, rec.size(), a.log_time, a.create_time, a.data.size(), a.name, a.media_type});
+  m.attachment_indexes.push_back(
+      {m.offset, rec.size(), a.log_time, a.create_time, a.data.size(), a.name, a.media_type});
   m.emit(rec);
   ++m.stats.attachment_count;
 }

@@ -63,7 +63,9 @@ TEST_P(RoundTrip, ScanAndIndexAgree) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Compressions, RoundTrip, ::testing::Values(Compression::None, Compression::Zstd),
-                         [](const auto& param_info) { return param_info.param == Compression::Zstd ? "zstd" : "none"; });
+                         [](const auto& param_info) {
+                           return param_info.param == Compression::Zstd ? "zstd" : "none";
+                         });
 
 TEST(Writer, StatisticsAndSummaryDescribeTheFile) {
   const std::string path = temp_path("stats.mcap");

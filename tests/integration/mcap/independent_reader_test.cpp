@@ -5,14 +5,13 @@
 // The file holds CDR samples serialised by Fast DDS's generated types and the embedded IDL
 // schemas; the reader must decode every field of the checked messages to the values written.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
-
-#include <unistd.h>
 
 #include "HealthPubSubTypes.h"
 #include "ImuPubSubTypes.h"
@@ -174,7 +173,8 @@ msg::Pose2DStamped pose(std::uint32_t i) {
   q.yaw(0.01 * i - 3.0);
   p.pose(q);
   std::array<double, 9> cov{};
-  for (std::size_t k = 0; k < 9; ++k) cov[k] = k % 4 == 0 ? 1e-3 * static_cast<double>(k + 1) : 1e-7 * static_cast<double>(i);
+  for (std::size_t k = 0; k < 9; ++k)
+    cov[k] = k % 4 == 0 ? 1e-3 * static_cast<double>(k + 1) : 1e-7 * static_cast<double>(i);
   p.covariance(cov);
   p.loop_closed(i % 4 == 3);
   return p;
@@ -201,7 +201,8 @@ msg::OccupancyGrid grid(std::uint32_t i) {
   o.yaw(0.0);
   g.origin(o);
   std::vector<std::int8_t> d;
-  for (int k = 0; k < 21; ++k) d.push_back(static_cast<std::int8_t>(k % 3 == 0 ? -1 : (k * 7 + static_cast<int>(i)) % 101));
+  for (int k = 0; k < 21; ++k)
+    d.push_back(static_cast<std::int8_t>(k % 3 == 0 ? -1 : (k * 7 + static_cast<int>(i)) % 101));
   g.data(d);
   return g;
 }
@@ -290,11 +291,14 @@ Json write_recording(const std::string& path, mcap::Compression compression) {
       ASSERT_FALSE(bytes.empty());
       ASSERT_EQ(bytes[1], 0x01) << "CDR little-endian encapsulation";
       log_time += 1'000'000;
-      ASSERT_TRUE(rec.push(topic, bytes, static_cast<std::int64_t>(log_time), static_cast<std::int64_t>(log_time - 500)));
+      ASSERT_TRUE(
+          rec.push(topic, bytes, static_cast<std::int64_t>(log_time), static_cast<std::int64_t>(log_time - 500)));
       if (i % 16 == 15) rec.drain(static_cast<std::int64_t>(log_time));
       if (std::find(check.begin(), check.end(), i) != check.end()) {
-        checked.push_back(obj({{"topic", str(topic)}, {"index", num(static_cast<std::int64_t>(i))},
-                               {"log_time", u64(log_time)}, {"fields", to_json(sample)}}));
+        checked.push_back(obj({{"topic", str(topic)},
+                               {"index", num(static_cast<std::int64_t>(i))},
+                               {"log_time", u64(log_time)},
+                               {"fields", to_json(sample)}}));
       }
     }
     counts[topic] = n;
@@ -321,9 +325,9 @@ Json write_recording(const std::string& path, mcap::Compression compression) {
   }
   return obj({{"message_count", num(static_cast<std::int64_t>(total))},
               {"topics", obj(topics)},
-              {"metadata", obj({{"flydar.recording", obj({{"host", str("test-host")}})},
-                                {"flydar.counters", obj({{"flydar/imu.written", str("400")},
-                                                         {"flydar/map.dropped", str("0")}})}})},
+              {"metadata",
+               obj({{"flydar.recording", obj({{"host", str("test-host")}})},
+                    {"flydar.counters", obj({{"flydar/imu.written", str("400")}, {"flydar/map.dropped", str("0")}})}})},
               {"messages", arr(checked)}});
 }
 
@@ -367,8 +371,11 @@ TEST_P(IndependentReader, DecodesEveryFieldOfFlydarMessages) {
   EXPECT_NE(output.find("ok: 541 messages"), std::string::npos) << output;
 }
 
-INSTANTIATE_TEST_SUITE_P(Compressions, IndependentReader, ::testing::Values(mcap::Compression::None, mcap::Compression::Zstd),
-                         [](const auto& param_info) { return param_info.param == mcap::Compression::Zstd ? "zstd" : "none"; });
+INSTANTIATE_TEST_SUITE_P(Compressions, IndependentReader,
+                         ::testing::Values(mcap::Compression::None, mcap::Compression::Zstd),
+                         [](const auto& param_info) {
+                           return param_info.param == mcap::Compression::Zstd ? "zstd" : "none";
+                         });
 
 }  // namespace
 }  // namespace flydar

@@ -24,8 +24,8 @@ using namespace std::chrono_literals;
 using testing::bin_path;
 using testing::ChildProcess;
 
-const std::vector<std::string> kNonHealthTopics = {"flydar/imu",       "flydar/rate",       "flydar/laser",
-                                                   "flydar/scan",      "flydar/pose",       "flydar/map",
+const std::vector<std::string> kNonHealthTopics = {"flydar/imu",        "flydar/rate",       "flydar/laser",
+                                                   "flydar/scan",       "flydar/pose",       "flydar/map",
                                                    "flydar/truth/rate", "flydar/truth/pose", "flydar/truth/laser"};
 
 std::map<std::string, std::string> env(int domain) {
@@ -99,7 +99,8 @@ TEST(RecordPlay, RecordPlayRecordYieldsIdenticalMessages) {
     const auto& second = mb.at(topic);
     EXPECT_EQ(first.size(), 8u) << topic << "\n" << rec_a.stderr_text();
     ASSERT_EQ(first.size(), second.size()) << topic << "\n" << rec_b.stderr_text() << play.stderr_text();
-    for (std::size_t i = 0; i < first.size(); ++i) EXPECT_TRUE(first[i] == second[i]) << topic << " message " << i << " differs";
+    for (std::size_t i = 0; i < first.size(); ++i)
+      EXPECT_TRUE(first[i] == second[i]) << topic << " message " << i << " differs";
   }
   EXPECT_EQ(mb.count("flydar/health"), 0u);
   const auto cb = counters(rb);

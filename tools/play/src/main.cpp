@@ -1,11 +1,11 @@
 // flydar-play: publishes the messages of an MCAP recording on their DDS topics (see
 // tools/record/README.md): original timing scaled by --rate, or --fast (as fast as every matched
 // reliable reader acknowledges), a --start/--end window, a topic filter, --loop.
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
 #include <limits>
 #include <map>
-
-#include <spdlog/spdlog.h>
 
 #include "flydar/common/cli.hpp"
 #include "flydar/common/log.hpp"
@@ -171,11 +171,14 @@ int main_impl(int argc, char** argv) {
   app.add_option("file", o.file, "MCAP file (complete, or unfinished after a crash)")->required();
   app.add_option("--rate", o.rate, "Speed factor on the original timing (2 = twice as fast)")->capture_default_str();
   app.add_option("--start", o.start_s, "Start this many seconds after the first message")->capture_default_str();
-  app.add_option("--end", o.end_s, "Stop this many seconds after the first message (-1: the end)")->capture_default_str();
+  app.add_option("--end", o.end_s, "Stop this many seconds after the first message (-1: the end)")
+      ->capture_default_str();
   app.add_option("--topics", o.topics, "Play only these topics (default: every Flydar topic in the file)");
   app.add_flag("--loop", o.loop, "Start over at the end, until SIGINT/SIGTERM");
   app.add_flag("--fast", o.fast, "Ignore the timing: as fast as reliable readers acknowledge");
-  app.add_option("--wait-readers", o.wait_readers, "Readers to wait for on each topic before playing (-1: 1 with --fast, else 0)")->capture_default_str();
+  app.add_option("--wait-readers", o.wait_readers,
+                 "Readers to wait for on each topic before playing (-1: 1 with --fast, else 0)")
+      ->capture_default_str();
   app.add_option("--wait-s", o.wait_s, "How long to wait for them, s")->capture_default_str();
   app.add_option("--ack-timeout-s", o.ack_timeout_s, "Longest wait for acknowledgments, s")->capture_default_str();
   app.add_flag("--quiet", o.quiet, "No progress output");

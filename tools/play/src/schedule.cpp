@@ -9,7 +9,8 @@ namespace flydar::play {
 PlayWindow play_window(std::uint64_t file_start_ns, std::uint64_t file_end_ns, double start_s, double end_s) {
   if (!(start_s >= 0.0) || !std::isfinite(start_s)) throw std::invalid_argument("--start must be >= 0 s");
   if (end_s >= 0.0 && end_s < start_s) {
-    throw std::invalid_argument("--end (" + std::to_string(end_s) + " s) lies before --start (" + std::to_string(start_s) + " s)");
+    throw std::invalid_argument("--end (" + std::to_string(end_s) + " s) lies before --start (" +
+                                std::to_string(start_s) + " s)");
   }
   PlayWindow w;
   w.start_log_ns = file_start_ns + static_cast<std::uint64_t>(std::llround(start_s * 1e9));

@@ -11,11 +11,11 @@ namespace flydar::record {
 namespace {
 
 constexpr TopicType kTopics[] = {
-    {topics::kImu, "flydar::msg::ImuSample"},        {topics::kRate, "flydar::msg::RateEstimate"},
-    {topics::kLaser, "flydar::msg::RangeBatch"},     {topics::kScan, "flydar::msg::PlanarScan"},
-    {topics::kPose, "flydar::msg::Pose2DStamped"},   {topics::kMap, "flydar::msg::OccupancyGrid"},
-    {topics::kHealth, "flydar::msg::Health"},        {topics::kTruthRate, "flydar::msg::TruthRate"},
-    {topics::kTruthPose, "flydar::msg::TruthPose"},  {topics::kTruthLaser, "flydar::msg::TruthLaser"},
+    {topics::kImu, "flydar::msg::ImuSample"},       {topics::kRate, "flydar::msg::RateEstimate"},
+    {topics::kLaser, "flydar::msg::RangeBatch"},    {topics::kScan, "flydar::msg::PlanarScan"},
+    {topics::kPose, "flydar::msg::Pose2DStamped"},  {topics::kMap, "flydar::msg::OccupancyGrid"},
+    {topics::kHealth, "flydar::msg::Health"},       {topics::kTruthRate, "flydar::msg::TruthRate"},
+    {topics::kTruthPose, "flydar::msg::TruthPose"}, {topics::kTruthLaser, "flydar::msg::TruthLaser"},
 };
 
 template <typename T>

@@ -146,14 +146,25 @@ int main_impl(int argc, char** argv) {
   cli::add_common(app, o.common);
   app.add_option("-o,--output", o.rec.output_path, "Output MCAP file")->required();
   app.add_option("topics", o.topics, topics_help);
-  app.add_option("--duration-s", o.duration_s, "Stop after S seconds (default: at SIGINT/SIGTERM)")->check(CLI::NonNegativeNumber);
-  app.add_option("--compression", o.compression, "Chunk compression")->check(CLI::IsMember({"zstd", "none"}))->capture_default_str();
+  app.add_option("--duration-s", o.duration_s, "Stop after S seconds (default: at SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--compression", o.compression, "Chunk compression")
+      ->check(CLI::IsMember({"zstd", "none"}))
+      ->capture_default_str();
   app.add_option("--zstd-level", o.rec.zstd_level, "zstd level")->check(CLI::Range(1, 19))->capture_default_str();
-  app.add_option("--chunk-size-kib", o.rec.chunk_size_kib, "Chunk size, KiB (uncompressed)")->check(CLI::Range(1, 1 << 20))->capture_default_str();
-  app.add_option("--flush-interval-s", o.rec.flush_interval_s, "Write the open chunk at least this often, s")->check(CLI::Range(0.0, 3600.0))->capture_default_str();
-  app.add_option("--queue-limit-mib", o.rec.queue_limit_mib, "Bytes waiting for the disk before samples are dropped, MiB")->check(CLI::Range(1, 1 << 16))->capture_default_str();
+  app.add_option("--chunk-size-kib", o.rec.chunk_size_kib, "Chunk size, KiB (uncompressed)")
+      ->check(CLI::Range(1, 1 << 20))
+      ->capture_default_str();
+  app.add_option("--flush-interval-s", o.rec.flush_interval_s, "Write the open chunk at least this often, s")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  app.add_option("--queue-limit-mib", o.rec.queue_limit_mib,
+                 "Bytes waiting for the disk before samples are dropped, MiB")
+      ->check(CLI::Range(1, 1 << 16))
+      ->capture_default_str();
   app.add_flag("--no-fsync", o.no_fsync, "Do not fsync each chunk (faster; a power loss may lose more)");
-  app.add_option("--recover", o.recover_input, "Rewrite an unfinished recording (after a crash) into -o as a complete file; no DDS");
+  app.add_option("--recover", o.recover_input,
+                 "Rewrite an unfinished recording (after a crash) into -o as a complete file; no DDS");
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
   o.rec.compression = o.compression == "zstd" ? mcap::Compression::Zstd : mcap::Compression::None;
   if (o.no_fsync) o.rec.fsync = false;

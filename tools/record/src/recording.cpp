@@ -27,8 +27,9 @@ void Recording::add_topic(const std::string& topic, const std::string& type_name
   const std::string text = omgidl_schema_text(type_name);
   if (text.empty()) throw std::invalid_argument("no IDL text for type '" + type_name + "' (topic " + topic + ")");
   std::lock_guard lock(mutex_);
-  const auto schema = writer_.add_schema(type_name, std::string(kSchemaEncoding),
-                                         mcap::ByteSpan(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+  const auto schema =
+      writer_.add_schema(type_name, std::string(kSchemaEncoding),
+                         mcap::ByteSpan(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
   channels_[topic] = writer_.add_channel(schema, topic, std::string(kMessageEncoding));
   counters_[topic];
 }

@@ -30,7 +30,8 @@ TEST(Recording, WritesChannelsWithSchemasMessagesAndMetadata) {
   rec.add_topic("flydar/imu", "flydar::msg::ImuSample");
   rec.add_topic("flydar/rate", "flydar::msg::RateEstimate");
   EXPECT_THROW(rec.add_topic("flydar/x", "flydar::msg::Nope"), std::invalid_argument);
-  for (int i = 0; i < 10; ++i) EXPECT_TRUE(rec.push("flydar/imu", bytes(20, static_cast<std::uint8_t>(i)), 1000 + i, 900 + i));
+  for (int i = 0; i < 10; ++i)
+    EXPECT_TRUE(rec.push("flydar/imu", bytes(20, static_cast<std::uint8_t>(i)), 1000 + i, 900 + i));
   EXPECT_TRUE(rec.push("flydar/rate", bytes(8, 7), 2000, 1990));
   EXPECT_FALSE(rec.push("flydar/unknown", bytes(8, 7), 2000, 1990));
   EXPECT_EQ(rec.drain(5000), 11u);

@@ -31,21 +31,21 @@
 namespace flydar::mcap {
 
 struct ReaderOptions {
-  bool force_scan = false;            // ignore the summary and scan (what --recover does)
-  bool validate_crcs = true;          // chunk, attachment and summary CRCs
-  bool tolerate_bad_chunks = true;    // skip a corrupt chunk (listed in problems()) instead of throwing
+  bool force_scan = false;                      // ignore the summary and scan (what --recover does)
+  bool validate_crcs = true;                    // chunk, attachment and summary CRCs
+  bool tolerate_bad_chunks = true;              // skip a corrupt chunk (listed in problems()) instead of throwing
   std::uint64_t max_record_bytes = 1ull << 30;  // larger records (or chunks inflating beyond) are corrupt
 };
 
 struct MessageFilter {
-  std::vector<std::string> topics;    // empty: every topic
-  std::uint64_t start_time = 0;       // log_time >= start_time
+  std::vector<std::string> topics;                                     // empty: every topic
+  std::uint64_t start_time = 0;                                        // log_time >= start_time
   std::uint64_t end_time = std::numeric_limits<std::uint64_t>::max();  // log_time <= end_time
 };
 
 struct MessageView {
   const Channel* channel = nullptr;
-  const Schema* schema = nullptr;     // nullptr if the channel has none
+  const Schema* schema = nullptr;  // nullptr if the channel has none
   Message message;
 };
 

@@ -110,8 +110,8 @@ struct MessageIndex {
 struct ChunkIndex {
   std::uint64_t message_start_time = 0;
   std::uint64_t message_end_time = 0;
-  std::uint64_t chunk_start_offset = 0;  // file offset of the Chunk record
-  std::uint64_t chunk_length = 0;        // bytes of the Chunk record, prefix included
+  std::uint64_t chunk_start_offset = 0;                          // file offset of the Chunk record
+  std::uint64_t chunk_length = 0;                                // bytes of the Chunk record, prefix included
   std::map<std::uint16_t, std::uint64_t> message_index_offsets;  // channel -> file offset
   std::uint64_t message_index_length = 0;
   std::string compression;
@@ -126,7 +126,7 @@ struct Attachment {
   std::string name;
   std::string media_type;  // MIME type
   Bytes data;
-  std::uint32_t crc = 0;   // CRC32 of the preceding fields; 0: not checked (the writer fills it)
+  std::uint32_t crc = 0;  // CRC32 of the preceding fields; 0: not checked (the writer fills it)
   bool operator==(const Attachment&) const = default;
 };
 
@@ -186,9 +186,9 @@ struct UnknownRecord {
   bool operator==(const UnknownRecord&) const = default;
 };
 
-using Record = std::variant<Header, Footer, Schema, Channel, Message, Chunk, MessageIndex, ChunkIndex, Attachment,
-                            AttachmentIndex, Statistics, Metadata, MetadataIndex, SummaryOffset, DataEnd,
-                            UnknownRecord>;
+using Record =
+    std::variant<Header, Footer, Schema, Channel, Message, Chunk, MessageIndex, ChunkIndex, Attachment, AttachmentIndex,
+                 Statistics, Metadata, MetadataIndex, SummaryOffset, DataEnd, UnknownRecord>;
 
 // Appends <opcode><length><content> of `record` to `out`. An Attachment's crc is written as given.
 void append_record(Bytes& out, const Record& record);

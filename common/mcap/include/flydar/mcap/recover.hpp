@@ -13,8 +13,8 @@ namespace flydar::mcap {
 
 struct RecoverResult {
   std::uint64_t messages = 0;
-  std::uint64_t chunks_in = 0;   // chunk records found in the input
-  bool input_complete = false;   // the input had a valid footer already
+  std::uint64_t chunks_in = 0;  // chunk records found in the input
+  bool input_complete = false;  // the input had a valid footer already
   std::vector<std::string> problems;
 };
 

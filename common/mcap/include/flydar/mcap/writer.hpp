@@ -27,12 +27,12 @@
 namespace flydar::mcap {
 
 struct WriterOptions {
-  std::string profile;                            // Header.profile
-  std::string library = "flydar_mcap";            // Header.library
+  std::string profile;                  // Header.profile
+  std::string library = "flydar_mcap";  // Header.library
   Compression compression = Compression::Zstd;
   int zstd_level = 3;
-  std::uint64_t chunk_size_bytes = 1024 * 1024;   // a chunk is written once its records reach this size
-  bool fsync_chunks = false;                      // fsync after every chunk (power-loss safety)
+  std::uint64_t chunk_size_bytes = 1024 * 1024;  // a chunk is written once its records reach this size
+  bool fsync_chunks = false;                     // fsync after every chunk (power-loss safety)
 };
 
 class Writer {
@@ -45,7 +45,8 @@ class Writer {
 
   // Returns the id of an identical schema already added, or a new one (1, 2, ...).
   std::uint16_t add_schema(const std::string& name, const std::string& encoding, ByteSpan data);
-  // schema_id 0 means none. Channel ids are 1, 2, ... Returns the id of an identical channel already added, or a new one.
+  // schema_id 0 means none. Channel ids are 1, 2, ... Returns the id of an identical channel already added, or a new
+  // one.
   std::uint16_t add_channel(std::uint16_t schema_id, const std::string& topic, const std::string& message_encoding,
                             const KeyValues& metadata = {});
   // Appends one message to the current chunk (writing the chunk when it is full). Throws

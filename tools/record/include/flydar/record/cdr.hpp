@@ -2,10 +2,10 @@
 // A sample <-> its CDR bytes exactly as Fast DDS puts them on the wire: XCDR1 (PLAIN_CDR,
 // little-endian) with the 4-byte encapsulation header, produced by the fastddsgen-generated
 // PubSubType of the type. These are the bytes an MCAP "cdr" channel stores.
-#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <cstdint>
+#include <fastdds/dds/topic/TopicDataType.hpp>
 #include <optional>
 #include <span>
 #include <vector>
@@ -16,8 +16,7 @@ namespace flydar::record {
 template <typename PubSub, typename T>
 std::vector<std::uint8_t> to_cdr(const T& sample) {
   PubSub type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(
-      type.getSerializedSizeProvider(const_cast<T*>(&sample))());
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(const_cast<T*>(&sample))());
   if (!type.serialize(const_cast<T*>(&sample), &payload)) return {};
   return std::vector<std::uint8_t>(payload.data, payload.data + payload.length);
 }

@@ -26,17 +26,17 @@ struct RecordingConfig {
   std::string output_path;
   mcap::Compression compression = mcap::Compression::Zstd;
   int zstd_level = 3;
-  std::uint64_t chunk_size_kib = 1024;     // a chunk is written once it holds this much
-  double flush_interval_s = 1.0;           // ...or once its oldest data is this old
-  std::uint64_t queue_limit_mib = 64;      // bytes waiting for the file before samples are dropped
-  bool fsync = true;                       // fsync each chunk (power-loss safety)
+  std::uint64_t chunk_size_kib = 1024;  // a chunk is written once it holds this much
+  double flush_interval_s = 1.0;        // ...or once its oldest data is this old
+  std::uint64_t queue_limit_mib = 64;   // bytes waiting for the file before samples are dropped
+  bool fsync = true;                    // fsync each chunk (power-loss safety)
 };
 
 struct TopicCounters {
-  std::uint64_t received = 0;    // handed to push()
-  std::uint64_t written = 0;     // in the file
-  std::uint64_t dropped = 0;     // queue full
-  std::uint64_t lost = 0;        // reported lost by the middleware
+  std::uint64_t received = 0;  // handed to push()
+  std::uint64_t written = 0;   // in the file
+  std::uint64_t dropped = 0;   // queue full
+  std::uint64_t lost = 0;      // reported lost by the middleware
 };
 
 class Recording {
