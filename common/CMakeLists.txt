@@ -15,3 +15,7 @@ flydar_add_gtest(common
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds/CMakeLists.txt)
   add_subdirectory(dds)
 endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/map/CMakeLists.txt)
+  add_subdirectory(map)
+endif()
