@@ -44,7 +44,8 @@ struct FlightConfig {
   double idle_s = 1.0;                  // on the ground, motor off, before spin-up
   double spinup_s = 2.5;                // spin-up on the ground before lift-off
   double climb_s = 3.0;                 // take-off climb duration
-  double altitude_m = 1.0;              // hover / survey altitude above the floor
+  double altitude_m = 1.0;              // hover / survey hub height above the floor
+  double ground_height_m = 0.15;        // hub height when landed (assumed: the laser hangs 6 cm below it)
   double hover_s = 45.0;                // hover scenario: time at altitude
   double descent_s = 3.0;               // descent duration
   double spindown_s = 4.0;              // on the ground after landing, motor off
@@ -53,6 +54,7 @@ struct FlightConfig {
   double tilt_rms_deg = 1.5;            // spin-axis tilt wobble, rms per axis (assumed)
   double tilt_time_s = 1.0;             // its time scale (assumed)
   double max_speed_m_s = 0.5;           // paths faster than this are rejected (issue 3)
+  double path_clearance_m = 0.6;        // flown positions must keep this from walls (paper: 1 m wingspan, + 0.1 m)
   double start_x_m = kNaN;              // take-off point; NaN = the path's first point, else the world's centre
   double start_y_m = kNaN;
   double initial_heading_deg = kNaN;    // heading at t = 0; NaN = drawn from the seed
@@ -71,6 +73,7 @@ struct RigConfig {
   double spindown_s = 4.0;   // command 0 after the last step
   double time_constant_s = 0.4;  // rig rate response (assumed: high-torque BLDC on a light rig)
   double tilt_rms_deg = 0.2;     // rig wobble (assumed)
+  double height_m = 0.5;         // hub height of the rig above the floor (assumed)
 };
 
 // The Earth's field at the stated location.

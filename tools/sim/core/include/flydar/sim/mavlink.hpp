@@ -53,7 +53,7 @@ void load_mavlink_config(ConfigMap& yaml, MavlinkConfig& config);
 // simulated parts (gyro lsb_dps, accel lsb_g, mag lsb_gauss), clamped to int16.
 std::vector<std::uint8_t> pack_heartbeat(std::uint8_t mav_type, bool armed, bool active);
 std::vector<std::uint8_t> pack_highres_imu(const ImuMeasurement& m);
-std::vector<std::uint8_t> pack_scaled_imu(const ImuMeasurement& m, std::uint64_t boot_us_at_start);
+std::vector<std::uint8_t> pack_scaled_imu(const ImuMeasurement& m);
 std::vector<std::uint8_t> pack_raw_imu(const ImuMeasurement& m, const SimConfig& sensors);
 
 // Frames payloads on one link (own sequence counter).
@@ -79,7 +79,9 @@ struct Packet {
 };
 
 // Decides which messages the autopilot sends for each IMU measurement (streams at their rates,
-// HEARTBEAT at 1 Hz) and frames them. Pure: fed measurements, returns packets.
+// HEARTBEAT at 1 Hz) and frames them. Pure: fed measurements, returns packets. When HIGHRES_IMU
+// runs slower than the measurements, the fresh bits of the skipped ones carry over to the next
+// message (the values are always the newest).
 class Streamer {
  public:
   Streamer(const MavlinkConfig& config, const SimConfig& sim);
@@ -97,7 +99,7 @@ class Streamer {
   std::int64_t next_scaled_ns_ = 0;
   std::int64_t next_raw_ns_ = 0;
   bool started_ = false;
-  std::uint64_t boot_us_at_start_ = 0;
+  std::uint16_t pending_fields_ = 0;  // fields_updated of measurements not sent (decimated stream)
 };
 
 // QGroundControl telemetry log: each packet preceded by its 8-byte big-endian UTC time in us.

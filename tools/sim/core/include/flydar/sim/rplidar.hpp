@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "flydar/common/config.hpp"
+#include "flydar/sim/config.hpp"
 #include "flydar/sim/types.hpp"
 
 namespace flydar::sim::rplidar {
@@ -40,12 +41,15 @@ struct ScanModeInfo {
   const char* name;
   double us_per_sample;
   std::uint8_t answer_type;
+  double max_distance_m;  // what the mode's encoding can carry
 };
 // Scan modes this device offers (ids are the GET_LIDAR_CONF / EXPRESS_SCAN working_mode ids).
-inline constexpr std::array<ScanModeInfo, 4> kScanModes{{{"Standard", 250.0, ans::kMeasurement},
-                                                          {"Express", 125.0, ans::kCapsuled},
-                                                          {"Boost", 62.5, ans::kUltraCapsuled},
-                                                          {"Sensitivity", 62.5, ans::kUltraCapsuled}}};
+// Standard nodes carry distance_q2 in 16 bits (16.38 m), legacy cabins 14-bit mm (16.38 m),
+// ultra cabins the variable-bit-scale code (28.7 m).
+inline constexpr std::array<ScanModeInfo, 4> kScanModes{{{"Standard", 250.0, ans::kMeasurement, 16.0},
+                                                          {"Express", 125.0, ans::kCapsuled, 16.0},
+                                                          {"Boost", 62.5, ans::kUltraCapsuled, 25.0},
+                                                          {"Sensitivity", 62.5, ans::kUltraCapsuled, 25.0}}};
 
 struct DeviceConfig {
   std::uint8_t model = 0x31;               // major 3 = A3 series (SDK: model >> 4)
@@ -60,6 +64,7 @@ struct DeviceConfig {
   double start_delay_s = 0.002;            // request -> descriptor (assumed)
   std::uint16_t health_status = 0;         // 0 ok, 1 warning, 2 error
   std::uint16_t health_error_code = 0;
+  LaserAngleField angle_field = LaserAngleField::Fixed;  // what the nodes' angle field carries (laser.angle_field)
 };
 void load_device_config(ConfigMap& yaml, DeviceConfig& config);
 
@@ -67,7 +72,8 @@ struct DeviceStats {
   std::uint64_t requests = 0;
   std::uint64_t bad_requests = 0;        // checksum errors, truncated or unknown commands
   std::uint64_t samples_sent = 0;
-  std::uint64_t encoding_losses = 0;     // samples sent as "no return" because their delta did not fit an ultra cabin
+  std::uint64_t encoding_losses = 0;     // samples sent as "no return" because the encoding could not carry them
+  std::uint64_t ignored_bytes = 0;       // bytes outside a request (or during a reset)
 };
 
 // The device's protocol state machine. Pure: the caller feeds request bytes and laser samples with
@@ -101,9 +107,6 @@ class Device {
   void emit(std::int64_t t_ns, std::vector<std::uint8_t> bytes);
   void emit_descriptor(std::int64_t t_ns, std::uint32_t size, bool stream, std::uint8_t type);
   void answer_conf(std::uint32_t type, std::span<const std::uint8_t> payload, std::int64_t t_ns);
-  void add_to_capsule(const LaserSample& s);
-  void flush_legacy_capsule(std::int64_t t_ns);
-  void flush_ultra_capsule(std::int64_t t_ns);
 
   DeviceConfig config_;
   double laser_rate_hz_;
@@ -113,15 +116,13 @@ class Device {
   std::uint64_t sample_count_ = 0;
   bool first_capsule_ = true;
   bool first_node_ = true;
+  bool angle_heading_ = false;
+  std::uint16_t last_angle_q6_ = 0;
   std::int64_t reset_until_ns_ = 0;
   std::int64_t scan_start_ns_ = 0;
   std::vector<std::uint8_t> rx_;       // partial request
   std::int64_t rx_last_ns_ = 0;
-  struct Held {
-    std::uint16_t distance_mm;
-    std::uint16_t angle_q6;
-  };
-  std::vector<Held> capsule_;          // samples of the capsule being filled
+  std::vector<std::uint16_t> capsule_;  // distances (mm) of the capsule being filled
   std::uint16_t capsule_angle_q6_ = 0;
   std::vector<Chunk> out_;
   DeviceStats stats_;

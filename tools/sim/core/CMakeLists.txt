@@ -1,0 +1,9 @@
+# flydar_sim_core: the simulated Flydar (world, spin and flight, sensor models, truth) and the
+# device byte streams (MAVLink framing, RPLIDAR device protocol, serial pacing). No DDS, no I/O
+# after loading, never reads a clock: benchmarks link it to generate data at full speed.
+flydar_add_library(flydar_sim_core
+  SOURCES
+    src/config.cpp src/profiles.cpp src/world.cpp src/flight.cpp src/imu_model.cpp src/mag_model.cpp
+    src/laser_model.cpp src/simulation.cpp src/recording.cpp src/mavlink.cpp src/rplidar.cpp src/pacing.cpp
+  PUBLIC_DEPS flydar_common flydar_map Eigen3::Eigen)
+target_compile_definitions(flydar_sim_core PRIVATE FLYDAR_SIM_WORLDS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../worlds")
