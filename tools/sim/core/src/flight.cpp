@@ -114,7 +114,8 @@ FlightModel::FlightModel(const SimConfig& config, const World& world)
   w0_ = w1_ = hz_to_rad_s(command_hz(0.0));
   if (cfg_.scenario != Scenario::Custom && cfg_.scenario != Scenario::Rig) w0_ = w1_ = 0.0;
   t0_ = 0.0;
-  step();  // fills w1_ for [0, kStepS]
+  slow0_ = slow_at(0.0);
+  step();  // fills w1_ and slow1_ for [0, kStepS]
 
   check_positions(world);
 }
@@ -218,6 +219,31 @@ void FlightModel::step() {
   const double h = kStepS;
   const double c = hz_to_rad_s(command_hz(t0_ + 0.5 * h));
   w1_ = c + (w0_ - c) * std::exp(-h / tau_s_);
+  slow1_ = slow_at(t0_ + h);
+}
+
+FlightModel::Slow FlightModel::slow_at(double t) const {
+  Slow s;
+  bool air = false;
+  translation(t, s.p, s.v, s.a, air);
+  s.command_hz = command_hz(t);
+  // Tilt: wobble (faded with the envelope) plus the tilt that the horizontal acceleration needs.
+  const double e = envelope(t);
+  auto tilt_of_accel = [&](double tt) {
+    Eigen::Vector3d p, v, a;
+    bool airborne;
+    translation(tt, p, v, a, airborne);
+    const Eigen::Vector3d a_ned = enu_to_ned(a);
+    return Eigen::Vector3d(a_ned.y() / kGravity, -a_ned.x() / kGravity, 0.0);
+  };
+  const double hd = 0.005;
+  const Eigen::Vector3d ta_p = tilt_of_accel(t + hd), ta_m = tilt_of_accel(t - hd);
+  const Eigen::Vector3d a_ned = enu_to_ned(s.a);
+  const Eigen::Vector3d ta(a_ned.y() / kGravity, -a_ned.x() / kGravity, 0.0);
+  s.theta = ta + e * Eigen::Vector3d(tilt_n_.value(t), tilt_e_.value(t), 0.0);
+  s.theta_dot = (ta_p - ta_m) / (2 * hd) + e * Eigen::Vector3d(tilt_n_.rate(t), tilt_e_.rate(t), 0.0);
+  s.theta_ddot = (ta_p - 2 * ta + ta_m) / (hd * hd) + e * Eigen::Vector3d(tilt_n_.accel(t), tilt_e_.accel(t), 0.0);
+  return s;
 }
 
 FlightState FlightModel::state_at(double t) {
@@ -225,35 +251,31 @@ FlightState FlightModel::state_at(double t) {
   while (t > t0_ + h) {
     psi0_ += 0.5 * h * (w0_ + w1_);
     w0_ = w1_;
+    slow0_ = slow1_;
     t0_ += h;
     step();
   }
   const double tau = std::max(0.0, t - t0_);
+  const double f = tau / h;
   FlightState st;
   st.t_s = t;
   st.rate_dot = (w1_ - w0_) / h;
   st.rate = w0_ + st.rate_dot * tau;
   st.psi = psi0_ + w0_ * tau + 0.5 * st.rate_dot * tau * tau;
-  st.rate_command_hz = command_hz(t);
+  st.rate_command_hz = slow0_.command_hz + f * (slow1_.command_hz - slow0_.command_hz);
   const double rate_hz = rad_s_to_hz(st.rate);
-  st.throttle = std::clamp((rate_hz / cfg_.flight.full_throttle_rate_hz) * (rate_hz / cfg_.flight.full_throttle_rate_hz), 0.0, 1.0);
-  translation(t, st.pos_enu, st.vel_enu, st.acc_enu, st.airborne);
-
-  // Tilt: wobble (faded with the envelope) plus the tilt that the horizontal acceleration needs.
-  const double e = envelope(t);
-  auto tilt_of_accel = [&](double tt) {
-    Eigen::Vector3d p, v, a;
-    bool air;
-    translation(tt, p, v, a, air);
-    const Eigen::Vector3d a_ned = enu_to_ned(a);
-    return Eigen::Vector3d(a_ned.y() / kGravity, -a_ned.x() / kGravity, 0.0);
-  };
-  const double hd = 0.005;
-  const Eigen::Vector3d ta = tilt_of_accel(t), ta_p = tilt_of_accel(t + hd), ta_m = tilt_of_accel(t - hd);
-  const Eigen::Vector3d theta = ta + e * Eigen::Vector3d(tilt_n_.value(t), tilt_e_.value(t), 0.0);
-  const Eigen::Vector3d theta_dot = (ta_p - ta_m) / (2 * hd) + e * Eigen::Vector3d(tilt_n_.rate(t), tilt_e_.rate(t), 0.0);
-  const Eigen::Vector3d theta_ddot =
-      (ta_p - 2 * ta + ta_m) / (hd * hd) + e * Eigen::Vector3d(tilt_n_.accel(t), tilt_e_.accel(t), 0.0);
+  const double r = rate_hz / cfg_.flight.full_throttle_rate_hz;
+  st.throttle = std::clamp(r * r, 0.0, 1.0);
+  auto lerp = [f](const Eigen::Vector3d& a, const Eigen::Vector3d& b) -> Eigen::Vector3d { return a + f * (b - a); };
+  st.pos_enu = lerp(slow0_.p, slow1_.p);
+  st.vel_enu = lerp(slow0_.v, slow1_.v);
+  st.acc_enu = lerp(slow0_.a, slow1_.a);
+  st.airborne = (cfg_.scenario == Scenario::Hover || cfg_.scenario == Scenario::Survey)
+                    ? (t > liftoff_s_ && t < landing_s_)
+                    : (cfg_.scenario == Scenario::Custom && cfg_.flight.altitude_m > cfg_.flight.ground_height_m);
+  const Eigen::Vector3d theta = lerp(slow0_.theta, slow1_.theta);
+  const Eigen::Vector3d theta_dot = lerp(slow0_.theta_dot, slow1_.theta_dot);
+  const Eigen::Vector3d theta_ddot = lerp(slow0_.theta_ddot, slow1_.theta_ddot);
 
   const Eigen::Matrix3d Rt = exp_so3(theta);
   const Eigen::Matrix3d Rz = rot_z(st.psi);
@@ -282,7 +304,7 @@ void FlightModel::check_positions(const World& world) const {
       throw std::invalid_argument("the flight comes within " + fmt(clear) + " m of a wall " + where +
                                   " (flight.path_clearance_m = " + fmt(need) + ")");
     }
-    const double speed = v.head<2>().norm();
+    const double speed = v.norm();
     if (speed > cfg_.flight.max_speed_m_s + 1e-9) {
       throw std::invalid_argument("the flight moves at " + fmt(speed) + " m/s " + where +
                                   " (flight.max_speed_m_s = " + fmt(cfg_.flight.max_speed_m_s) + ")");

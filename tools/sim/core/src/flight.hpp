@@ -6,7 +6,8 @@
 // The spin rate is integrated in steps of kStepS: each step applies the exact first-order
 // response to the command at the step's midpoint; within a step the rate is linear and the
 // spin angle its exact (quadratic) integral, so truth rate and heading are consistent at every
-// instant. Everything else is an analytic function of time.
+// instant. Translation and tilt are analytic functions of time, evaluated at the step ends and
+// interpolated linearly within a step (they change little in 1 ms; this keeps a 16 kHz laser cheap).
 //
 // Attitude: R_nb = R_tilt * Rz(psi), body FRD -> geographic NED; psi is the spin angle from
 // geographic north (clockwise from above), R_tilt = exp([theta]x) for a horizontal tilt
@@ -62,6 +63,12 @@ class FlightModel {
   double hover_start_s() const { return hover_start_s_; }
 
  private:
+  // The slowly varying part of the state at an instant.
+  struct Slow {
+    Eigen::Vector3d p, v, a, theta, theta_dot, theta_ddot;
+    double command_hz;
+  };
+  Slow slow_at(double t_s) const;
   void step();
   double envelope(double t_s) const;  // 0 on the ground, 1 at altitude, smooth in between
   void check_positions(const World& world) const;
@@ -78,6 +85,7 @@ class FlightModel {
   SmoothNoise rate_noise_, drift_x_, drift_y_, tilt_n_, tilt_e_;
   // Integration step [t0, t0 + kStepS]: rate and spin angle at both ends.
   double t0_ = 0.0, w0_ = 0.0, w1_ = 0.0, psi0_ = 0.0;
+  Slow slow0_{}, slow1_{};
 };
 
 }  // namespace flydar::sim

@@ -43,11 +43,11 @@ struct FlightConfig {
   double full_throttle_rate_hz = 8.2;   // throttle = (rate / this)^2, so hover ~ 0.5 (assumed)
   double idle_s = 1.0;                  // on the ground, motor off, before spin-up
   double spinup_s = 2.5;                // spin-up on the ground before lift-off
-  double climb_s = 3.0;                 // take-off climb duration
+  double climb_s = 4.0;                 // take-off climb duration (peak climb rate 0.4 m/s)
   double altitude_m = 1.0;              // hover / survey hub height above the floor
   double ground_height_m = 0.15;        // hub height when landed (assumed: the laser hangs 6 cm below it)
   double hover_s = 45.0;                // hover scenario: time at altitude
-  double descent_s = 3.0;               // descent duration
+  double descent_s = 4.0;               // descent duration
   double spindown_s = 4.0;              // on the ground after landing, motor off
   double drift_rms_m = 0.15;            // hover: horizontal position wander, rms per axis (assumed)
   double drift_time_s = 6.0;            // its time scale (assumed)
@@ -185,6 +185,12 @@ bool parse_scenario(std::string_view name, Scenario& out);
 void load_sim_config(ConfigMap& yaml, SimConfig& config);
 // make_scenario(yaml's scenario or `scenario_override`) + load_sim_config + finish.
 SimConfig load_sim_config_file(const std::string& yaml_path, std::string_view scenario_override = "");
+// The preset for a YAML file: make_scenario(scenario_override, else the file's `scenario`, else
+// survey). Use it before load_sim_config when the file has other sections too (the executable's).
+SimConfig scenario_preset(ConfigMap& yaml, std::string_view scenario_override = "");
+// The whole configuration as commented YAML (every key, its value and its source); loading it
+// back gives the same configuration.
+std::string dump_sim_config(const SimConfig& config);
 
 // Checks cross-field consistency (rates, ranges, matrix size); std::invalid_argument naming the field.
 void validate(const SimConfig& config);

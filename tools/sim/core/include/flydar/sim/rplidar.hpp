@@ -135,7 +135,10 @@ std::array<std::uint8_t, 5> encode_node(std::uint8_t quality6, double angle_deg,
 std::array<std::uint8_t, 84> encode_legacy_capsule(std::span<const std::uint16_t, 32> distance_mm,
                                                    std::uint16_t start_angle_q6, bool start);
 // Ultra capsule from 96 samples plus the first sample of the next capsule (cabin 31's second
-// prediction is relative to it). Deltas that do not fit are sent as "no return" and counted.
+// prediction is relative to it). Each 32-bit cabin holds a major distance (12-bit variable-bit-
+// scale code) and two signed 10-bit predictions: the second from the major, the third from the
+// NEXT cabin's major. Deltas that do not fit (a jump, or a next major without a return) are sent
+// as "no return" and counted.
 std::array<std::uint8_t, 132> encode_ultra_capsule(std::span<const std::uint16_t, 96> distance_mm,
                                                    std::uint16_t next_first_mm, std::uint16_t start_angle_q6,
                                                    bool start, std::uint64_t* losses = nullptr);
