@@ -28,7 +28,7 @@ std::shared_ptr<World> World::load(const std::string& name_or_yaml) {
   fs::path yaml(name_or_yaml);
   const bool bare_name = name_or_yaml.find('/') == std::string::npos && yaml.extension() != ".yaml" &&
                          yaml.extension() != ".yml";
-  if (bare_name) yaml = fs::path(builtin_dir()) / (name_or_yaml + ".yaml");
+  if (bare_name) yaml = (fs::path(builtin_dir()) / (name_or_yaml + ".yaml")).lexically_normal();
   std::error_code ec;
   if (!fs::exists(yaml, ec)) {
     throw ConfigError(yaml.string(), "", 0,
