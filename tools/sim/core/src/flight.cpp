@@ -41,7 +41,7 @@ Eigen::Matrix3d exp_so3(const Eigen::Vector3d& v) {
 
 std::string fmt(double v) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.2f", v);
+  std::snprintf(b, sizeof b, "%.3f", v);
   return b;
 }
 
