@@ -34,6 +34,7 @@ AppConfig load_app_config(const std::string& path, const std::string& scenario_o
   out.get("laser_unplug_for_s", o.laser_unplug_for_s, 0.0, 3600.0);
   out.get("imu_csv", o.imu_csv);
   out.get("truth_dir", o.truth_dir);
+  out.get("picture", o.picture);
   out.get("dds", o.dds);
   out.get("laser_batch", o.laser_batch, 1, 100000);
   out.get("fast", o.fast);

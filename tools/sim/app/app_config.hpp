@@ -25,6 +25,7 @@ struct OutputConfig {
   double laser_unplug_for_s = 1.0;         // ... and reappears after this long (same link)
   std::string imu_csv;                // IMU stream as CSV
   std::string truth_dir;              // truth CSVs (rate, pose, laser), TUM trajectory, config
+  std::string picture;                // PNG: world, flown trajectory, one revolution of laser hits
   bool dds = false;                   // publish ImuSample, RangeBatch and truth on DDS
   int laser_batch = 400;              // samples per RangeBatch (25 ms at 16 kHz)
   bool fast = false;                  // as fast as possible instead of real time

@@ -28,6 +28,7 @@
 #include "flydar/sim/simulation.hpp"
 #include "laser_output.hpp"
 #include "mavlink_output.hpp"
+#include "picture_output.hpp"
 
 namespace flydar::sim::app {
 namespace {
@@ -86,6 +87,7 @@ void bind(CLI::App& app, AppConfig& c, Flags& f) {
   app.add_option("--laser-unplug-for", o.laser_unplug_for_s, "seconds until it reappears")->capture_default_str();
   app.add_option("--imu-csv", o.imu_csv, "write the IMU stream as CSV");
   app.add_option("--truth", o.truth_dir, "write truth CSVs (rate, pose, laser), trajectory.tum and config.yaml here");
+  app.add_option("--picture", o.picture, "write a PNG of the world, the flown trajectory and one revolution of laser hits");
   app.add_flag("--dds", o.dds, "publish ImuSample, RangeBatch and truth on DDS");
   app.add_flag("--quiet", o.quiet, "no progress bar");
   app.add_flag("--print-config", f.print_config, "print the effective simulation configuration (YAML) and exit");
@@ -95,7 +97,7 @@ bool writes_files(const OutputConfig& o) {
   for (const auto& m : o.mavlink) {
     if (m != "pty" && m.find("://") == std::string::npos && m.rfind("/dev/", 0) != 0) return true;
   }
-  return (!o.laser.empty() && o.laser != "pty") || !o.imu_csv.empty() || !o.truth_dir.empty();
+  return (!o.laser.empty() && o.laser != "pty") || !o.imu_csv.empty() || !o.truth_dir.empty() || !o.picture.empty();
 }
 
 int run(int argc, char** argv) {
@@ -140,6 +142,12 @@ int run(int argc, char** argv) {
     fanout.add(std::make_unique<TruthOutput>(cfg.output.truth_dir, dump_sim_config(cfg.sim), sim->declination_rad()));
   }
   if (node) fanout.add(std::make_unique<DdsOutput>(*node, cfg));
+  if (!cfg.output.picture.empty()) {
+    const std::string title = std::string(scenario_name(cfg.sim.scenario)) + " in " + world->name() + ", seed " +
+                              std::to_string(cfg.sim.seed);
+    fanout.add(std::make_unique<PictureOutput>(cfg.output.picture, world, sim->declination_rad(), sim->start_ns(),
+                                               sim->end_ns(), title));
+  }
   if (fanout.outputs().empty()) spdlog::warn("no outputs given (--mavlink, --laser, --dds, --truth, --imu-csv): simulating anyway");
 
   const auto total_ms = static_cast<std::uint64_t>(sim->duration_s() * 1000.0);

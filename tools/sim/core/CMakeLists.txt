@@ -15,3 +15,5 @@ flydar_add_gtest(sim_core
     test/pacing_test.cpp
   DEPS flydar_sim_core
   TIMEOUT 300)
+
+flydar_add_bench(sim SOURCES bench/sim_bench.cpp DEPS flydar_sim_core)
