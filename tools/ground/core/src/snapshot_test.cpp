@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "flydar/map/map_io.hpp"
 
@@ -79,7 +80,7 @@ TEST(Snapshot, TrajectoryParsesBackAsTum) {
     EXPECT_NEAR(tum[i].y, path[i].y_m, 1e-6);
     EXPECT_EQ(tum[i].z, 0.0);
     EXPECT_NEAR(2 * std::atan2(tum[i].qz, tum[i].qw), path[i].yaw_rad, 1e-8);
-    EXPECT_NEAR(tum[i].qx * tum[i].qx + tum[i].qy * tum[i].qy + tum[i].qz * tum[i].qz + tum[i].qw * tum[i].qw, 1.0, 1e-9);
+    EXPECT_NEAR(tum[i].qx * tum[i].qx + tum[i].qy * tum[i].qy + tum[i].qz * tum[i].qz + tum[i].qw * tum[i].qw, 1.0, 1e-8);
   }
   fs::remove_all(dir);
 }

@@ -62,7 +62,8 @@ void expect_valid(const std::string& schema_text, const std::string& message) {
 
 std::set<std::string> property_names(const std::string& schema_text) {
   std::set<std::string> names;
-  for (const auto& [k, v] : json::parse(schema_text).at("properties").items()) names.insert(k);
+  const json schema = json::parse(schema_text);
+  for (const auto& [k, v] : schema.at("properties").items()) names.insert(k);
   return names;
 }
 

@@ -182,8 +182,9 @@ TEST(WsServer, SlowClientDropsWithoutBlockingOthers) {
 
   for (int i = 0; i < kMessages; ++i) {
     server.send(slow_id, Opcode::Binary, std::to_string(i) + ":", body, true);  // may displace older ones
-    // The fast client must not lose anything: pace the sender to what the fast reader has taken.
-    while (i - fast_received > 32) std::this_thread::sleep_for(1ms);
+    // The fast client must not lose anything: pace the sender to what the fast reader has taken
+    // (at most three messages in flight: less than its queue holds).
+    while (i - fast_received > 2) std::this_thread::sleep_for(1ms);
     EXPECT_TRUE(server.send(fast_id, Opcode::Binary, std::to_string(i) + ":", body, true));
   }
   reader.join();
