@@ -1,5 +1,7 @@
 #include "ground_node.hpp"
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <csignal>
