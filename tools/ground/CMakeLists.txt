@@ -14,7 +14,7 @@ flydar_add_library(flydar_ground_core
     core/src/foxglove/protocol.cpp core/src/foxglove/schemas.cpp core/src/foxglove/encode.cpp
     core/src/foxglove/server.cpp
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/core/include
-  PUBLIC_DEPS flydar_common flydar_map
+  PUBLIC_DEPS flydar_common flydar_map flydar_plot
   PRIVATE_DEPS OpenSSL::Crypto nlohmann_json::nlohmann_json)
 
 flydar_add_gtest(ground_core

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,90 +15,29 @@
 namespace flydar::ground {
 namespace fs = std::filesystem;
 
-namespace {
-struct Rgb {
-  std::uint8_t r, g, b;
-};
-constexpr Rgb kPath{220, 30, 30};
-constexpr Rgb kStart{20, 170, 40};
-constexpr Rgb kNow{30, 70, 230};
-
-void put(Image& img, int x, int y, Rgb c) {
-  if (x < 0 || y < 0 || x >= img.width || y >= img.height) return;
-  std::uint8_t* p = img.pixel(x, y);
-  p[0] = c.r;
-  p[1] = c.g;
-  p[2] = c.b;
-}
-
-void dot(Image& img, int x, int y, int radius, Rgb c) {
-  for (int dy = -radius; dy <= radius; ++dy) {
-    for (int dx = -radius; dx <= radius; ++dx) put(img, x + dx, y + dy, c);
+plot::MapImage map_picture(const OccupancyMap& map, const std::vector<PoseSample>& trajectory, int target_px) {
+  const int longer = std::max({map.width, map.height, 1});
+  plot::MapStyle style;
+  style.px_per_cell = std::clamp(target_px / longer, 1, 8);
+  std::size_t loops = 0;
+  for (const auto& p : trajectory) loops += p.loop_closed ? 1 : 0;
+  style.title = fmt::format("flydar-ground: {} x {} cells of {:.3f} m, {} poses, {} loop closures", map.width, map.height,
+                            map.resolution_m, trajectory.size(), loops);
+  plot::MapImage img({.width = map.width, .height = map.height, .resolution_m = map.resolution_m,
+                      .origin_x_m = map.origin.x_m, .origin_y_m = map.origin.y_m, .cells = map.cells.data()},
+                     style);
+  std::vector<plot::Point> path, closures;
+  path.reserve(trajectory.size());
+  for (const auto& p : trajectory) {
+    path.push_back({p.x_m, p.y_m});
+    if (p.loop_closed) closures.push_back({p.x_m, p.y_m});
   }
-}
-
-// Bresenham's line with a square pen of half-width `radius`.
-void line(Image& img, int x0, int y0, int x1, int y1, int radius, Rgb c) {
-  const int dx = std::abs(x1 - x0), sx = x0 < x1 ? 1 : -1;
-  const int dy = -std::abs(y1 - y0), sy = y0 < y1 ? 1 : -1;
-  int err = dx + dy;
-  for (int guard = 0; guard < 100000; ++guard) {
-    dot(img, x0, y0, radius, c);
-    if (x0 == x1 && y0 == y1) break;
-    const int e2 = 2 * err;
-    if (e2 >= dy) {
-      err += dy;
-      x0 += sx;
-    }
-    if (e2 <= dx) {
-      err += dx;
-      y0 += sy;
-    }
-  }
-}
-}  // namespace
-
-Image render_map_picture(const OccupancyMap& map, const std::vector<PoseSample>& trajectory, int min_size_px) {
-  const Image gray = map_to_image(map);
-  const int longer = std::max(gray.width, gray.height);
-  const int scale = std::clamp(longer > 0 ? (min_size_px + longer - 1) / longer : 1, 1, 8);
-  Image img = Image::make(gray.width * scale, gray.height * scale, 3);
-  for (int y = 0; y < img.height; ++y) {
-    for (int x = 0; x < img.width; ++x) {
-      const std::uint8_t v = gray.pixel(x / scale, y / scale)[0];
-      std::uint8_t* p = img.pixel(x, y);
-      p[0] = p[1] = p[2] = v;
-    }
-  }
-  // Map-frame point -> picture pixel (row 0 of the map is the picture's bottom).
-  auto to_px = [&](double x_m, double y_m, int& px, int& py) {
-    double gx = 0, gy = 0;
-    map.world_to_grid(x_m, y_m, gx, gy);
-    px = static_cast<int>(std::floor(gx * scale));
-    py = static_cast<int>(std::floor((map.height - gy) * scale));
-  };
-  const int pen = scale >= 4 ? 1 : 0;
-  for (std::size_t i = 1; i < trajectory.size(); ++i) {
-    int x0, y0, x1, y1;
-    to_px(trajectory[i - 1].x_m, trajectory[i - 1].y_m, x0, y0);
-    to_px(trajectory[i].x_m, trajectory[i].y_m, x1, y1);
-    // Segments far outside the picture (a bad pose) are skipped rather than drawn for ages.
-    const int limit = 4 * (img.width + img.height);
-    if (std::abs(x0) > limit || std::abs(y0) > limit || std::abs(x1) > limit || std::abs(y1) > limit) continue;
-    line(img, x0, y0, x1, y1, pen, kPath);
-  }
-  if (!trajectory.empty()) {
-    int x, y;
-    to_px(trajectory.front().x_m, trajectory.front().y_m, x, y);
-    dot(img, x, y, 2 + pen, kStart);
+  if (!path.empty()) {
+    img.trajectory(path, "trajectory", plot::colors::cycle(1));
+    img.points(std::span(path).first(1), "start", plot::colors::cycle(2), 8.0);
+    if (!closures.empty()) img.points(closures, "loop closure", plot::colors::cycle(4), 6.0);
     const auto& last = trajectory.back();
-    to_px(last.x_m, last.y_m, x, y);
-    dot(img, x, y, 2 + pen, kNow);
-    // Heading tick: yaw is CCW from map x; picture y grows downwards. Map yaw adds the origin's.
-    const double a = last.yaw_rad - map.origin.yaw_rad;
-    const int len = 6 + 3 * scale;
-    line(img, x, y, x + static_cast<int>(std::lround(len * std::cos(a))), y - static_cast<int>(std::lround(len * std::sin(a))),
-         pen, kNow);
+    img.pose(last.x_m, last.y_m, last.yaw_rad, plot::colors::cycle(0), 16.0, "last pose");
   }
   return img;
 }
@@ -164,7 +104,7 @@ SnapshotFiles write_snapshot(const std::string& dir, const std::string& name, co
     files.map_yaml = base.string() + "_map.yaml";
     files.map_pgm = base.string() + "_map.pgm";
     files.map_png = base.string() + "_map.png";
-    write_png(files.map_png, render_map_picture(*map, trajectory));
+    if (const auto st = map_picture(*map, trajectory).save_png(files.map_png); !st) throw std::runtime_error(st.error);
   }
   if (!trajectory.empty()) {
     files.trajectory_tum = base.string() + "_trajectory.tum";

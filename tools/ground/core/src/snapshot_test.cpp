@@ -106,32 +106,30 @@ TEST(Snapshot, TumReaderNamesTheBadLine) {
 TEST(Snapshot, PictureShowsTheTrajectoryOnTheMap) {
   const OccupancyMap map = room();
   const auto path = square_path();
-  const Image img = render_map_picture(map, path, 800);
-  EXPECT_EQ(img.channels, 3);
-  EXPECT_EQ(img.width, 40 * 8);  // scaled up, at most 8x
-  EXPECT_EQ(img.height, 30 * 8);
-  // A pose in the middle of the path is drawn red; a free cell far from it stays white (254).
-  const auto& mid = path[5];
-  const int px = static_cast<int>((mid.x_m - map.origin.x_m) / 0.1 * 8);
-  const int py = static_cast<int>((map.height - (mid.y_m - map.origin.y_m) / 0.1) * 8);
-  const std::uint8_t* p = img.pixel(px, py);
-  EXPECT_GT(p[0], 200);
-  EXPECT_LT(p[1], 60);
-  const std::uint8_t* free = img.pixel(20 * 8, (30 - 25) * 8);
-  EXPECT_EQ(free[0], 254);
-  EXPECT_EQ(free[1], 254);
-  // Walls are black, the unknown corner grey.
-  EXPECT_EQ(img.pixel(0, 0)[0], 0);
-  EXPECT_EQ(img.pixel(34 * 8, (30 - 25) * 8)[0], 205);
+  plot::MapImage img = map_picture(map, path, 800);
+  ASSERT_TRUE(img.valid());
+  EXPECT_EQ(img.map_area().width(), 40 * 8);  // magnified to the target, at most 8 px per cell
+  EXPECT_EQ(img.map_area().height(), 30 * 8);
+  // A pose in the middle of the path is drawn in the trajectory colour; a free cell far from it
+  // stays white, walls black, the unknown corner grey.
+  auto at = [&](double x, double y) {
+    const auto p = img.transform().to_pixel(x, y);
+    return img.canvas().pixel(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
+  };
+  EXPECT_EQ(at(path[5].x_m, path[5].y_m), plot::colors::cycle(1));
+  EXPECT_EQ(at(0.0, 0.7), plot::colors::kWhite);
+  EXPECT_EQ(at(-1.95, 0.0), plot::colors::kBlack);
+  EXPECT_EQ(at(1.15, 0.65), plot::Color::hex(0xcdcdcd));
 }
 
 TEST(Snapshot, PngIsWrittenAndReadable) {
   const std::string dir = fresh_dir("png");
   const OccupancyMap map = room();
   const auto files = write_snapshot(dir, "s", &map, square_path());
-  const Image back = read_png(files.map_png);
-  EXPECT_EQ(back.width, 320);
-  EXPECT_EQ(back.channels, 3);
+  plot::Canvas back(0, 0);
+  ASSERT_TRUE(plot::read_png(files.map_png, back).ok);
+  EXPECT_GE(back.width(), 320);
+  EXPECT_GE(back.height(), 240);
   fs::remove_all(dir);
 }
 

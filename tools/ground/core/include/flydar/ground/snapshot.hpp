@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "flydar/ground/samples.hpp"
-#include "flydar/map/image_io.hpp"
 #include "flydar/map/occupancy_map.hpp"
+#include "flydar/plot/map_render.hpp"
 
 namespace flydar::ground {
 
@@ -36,9 +36,10 @@ void write_tum(const std::string& path, const std::vector<PoseSample>& trajector
 // Reads TUM text ('#' comments and blank lines skipped); std::runtime_error naming file and line.
 std::vector<TumPose> read_tum(const std::string& path);
 
-// The map in map_saver's grey levels, scaled up to about `min_size_px` on its longer side (at most
-// 8x), as RGB, with the trajectory in red, its start as a green square and the last pose as a
-// blue arrow.
-Image render_map_picture(const OccupancyMap& map, const std::vector<PoseSample>& trajectory, int min_size_px = 800);
+// The snapshot picture (common/plot): the map north up, magnified to about `target_px` on its
+// longer side (1 to 8 px per cell), with the trajectory, its start, the last pose as an arrow, the
+// loop closures, a scale bar and a legend. A map whose origin is rotated is drawn unrotated (the
+// YAML keeps the yaw; Flydar's SLAM publishes yaw 0).
+plot::MapImage map_picture(const OccupancyMap& map, const std::vector<PoseSample>& trajectory, int target_px = 800);
 
 }  // namespace flydar::ground
