@@ -33,7 +33,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   default-jre-headless fastddsgen libfastrtps-dev libfastcdr-dev fastdds-tools
   libeigen3-dev libpcl-dev libceres-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev
-  libzstd-dev zlib1g-dev libpng-dev
+  libzstd-dev zlib1g-dev libpng-dev libssl-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools
   clang libclang-rt-14-dev
