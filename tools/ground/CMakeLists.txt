@@ -34,3 +34,5 @@ flydar_add_library(flydar_ground_convert
 flydar_add_gtest(ground_convert SOURCES node/convert_test.cpp DEPS flydar_ground_convert)
 
 flydar_add_executable(ground SOURCES node/main.cpp node/ground_node.cpp DEPS flydar_ground_convert flydar_dds)
+
+flydar_add_bench(ground SOURCES bench/ground_bench.cpp DEPS flydar_ground_core)

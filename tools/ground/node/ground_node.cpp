@@ -17,6 +17,7 @@
 
 namespace flydar::ground {
 namespace {
+constexpr std::size_t kTrajectoryPoses = 5000;  // poses per Foxglove trajectory message
 std::atomic<bool> g_snapshot_requested{false};
 void on_sigusr1(int) { g_snapshot_requested.store(true); }
 
@@ -132,10 +133,12 @@ void GroundNode::on_pose(const msg::Pose2DStamped& m) {
   if (!ok) return;
   publish(foxglove::Feed::Pose, s.stamp_ns, [&] { return foxglove::encode_pose(s); });
   if (trajectory_due) {
-    publish(foxglove::Feed::Trajectory, s.stamp_ns, [&] {
+    std::vector<PoseSample> poses;
+    {
       std::lock_guard lock(mutex_);
-      return foxglove::encode_trajectory(view_.trajectory(), s.stamp_ns);
-    });
+      poses = foxglove::thin_poses(view_.trajectory(), kTrajectoryPoses);  // copied under the lock, encoded outside
+    }
+    publish(foxglove::Feed::Trajectory, s.stamp_ns, [&] { return foxglove::encode_trajectory(poses, s.stamp_ns, kTrajectoryPoses); });
   }
 }
 

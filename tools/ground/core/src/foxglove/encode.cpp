@@ -1,3 +1,6 @@
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -102,16 +105,21 @@ std::string encode_laser_scan(const ScanSample& s, const PoseSample* pose) {
 std::string encode_grid(const MapSample& s) {
   const auto& m = s.map;
   const std::string_view bytes(reinterpret_cast<const char*>(m.cells.data()), m.cells.size());
-  return json{{"timestamp", time_json(s.stamp_ns)},
-              {"frame_id", kFrameId},
-              {"pose", pose_json(m.origin.x_m, m.origin.y_m, m.origin.yaw_rad)},
-              {"column_count", m.width},
-              {"cell_size", {{"x", m.resolution_m}, {"y", m.resolution_m}}},
-              {"row_stride", m.width},
-              {"cell_stride", 1},
-              {"fields", json::array({{{"name", "occupancy"}, {"offset", 0}, {"type", 2}}})},  // INT8
-              {"data", base64_encode(bytes)}}
-      .dump(-1, ' ', false, json::error_handler_t::replace);
+  std::string out = json{{"timestamp", time_json(s.stamp_ns)},
+                         {"frame_id", kFrameId},
+                         {"pose", pose_json(m.origin.x_m, m.origin.y_m, m.origin.yaw_rad)},
+                         {"column_count", m.width},
+                         {"cell_size", {{"x", m.resolution_m}, {"y", m.resolution_m}}},
+                         {"row_stride", m.width},
+                         {"cell_stride", 1},
+                         {"fields", json::array({{{"name", "occupancy"}, {"offset", 0}, {"type", 2}}})}}  // INT8
+                        .dump(-1, ' ', false, json::error_handler_t::replace);
+  // The cells (megabytes of base64) are spliced in rather than copied through a json value.
+  out.pop_back();  // the closing brace
+  out += ",\"data\":\"";
+  out += base64_encode(bytes);
+  out += "\"}";
+  return out;
 }
 
 std::string encode_pose(const PoseSample& s) {
@@ -119,15 +127,32 @@ std::string encode_pose(const PoseSample& s) {
       .dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
+std::vector<PoseSample> thin_poses(const std::vector<PoseSample>& poses, std::size_t max_poses) {
+  if (max_poses == 0 || poses.size() <= max_poses) return poses;
+  // Every step-th pose, counted back from the newest so the newest is always in.
+  const std::size_t step = (poses.size() + max_poses - 1) / max_poses;
+  std::vector<PoseSample> out;
+  out.reserve(max_poses);
+  for (std::size_t i = (poses.size() - 1) % step; i < poses.size(); i += step) out.push_back(poses[i]);
+  return out;
+}
+
 std::string encode_trajectory(const std::vector<PoseSample>& poses, std::int64_t stamp_ns, std::size_t max_poses) {
-  json list = json::array();
-  const std::size_t stride = max_poses > 0 ? (poses.size() + max_poses - 1) / max_poses : 1;
-  // Counted back from the newest, so the newest pose is always in.
-  const std::size_t step = std::max<std::size_t>(stride, 1);
-  const std::size_t first = poses.empty() ? 0 : (poses.size() - 1) % step;
-  for (std::size_t i = first; i < poses.size(); i += step) list.push_back(pose_json(poses[i].x_m, poses[i].y_m, poses[i].yaw_rad));
-  return json{{"timestamp", time_json(stamp_ns)}, {"frame_id", kFrameId}, {"poses", std::move(list)}}
-      .dump(-1, ' ', false, json::error_handler_t::replace);
+  // Written directly (numbers only): building thousands of small json objects costs 10x more.
+  const std::int64_t t = std::max<std::int64_t>(stamp_ns, 0);
+  fmt::memory_buffer out;
+  auto it = fmt::appender(out);
+  fmt::format_to(it, R"({{"timestamp":{{"sec":{},"nsec":{}}},"frame_id":"{}","poses":[)", t / 1'000'000'000, t % 1'000'000'000,
+                 kFrameId);
+  bool first = true;
+  for (const auto& p : thin_poses(poses, max_poses)) {
+    const double yaw = finite_or_zero(p.yaw_rad);
+    fmt::format_to(it, R"({}{{"position":{{"x":{},"y":{},"z":0}},"orientation":{{"x":0,"y":0,"z":{},"w":{}}}}})",
+                   first ? "" : ",", finite_or_zero(p.x_m), finite_or_zero(p.y_m), std::sin(yaw / 2), std::cos(yaw / 2));
+    first = false;
+  }
+  fmt::format_to(it, "]}}");
+  return fmt::to_string(out);
 }
 
 std::string encode_health(const HealthSample& s) {

@@ -213,6 +213,21 @@ TEST(FoxgloveMessages, NonFiniteAndNegativeValuesStayValidJson) {
   EXPECT_NO_THROW(json::parse(encode_health(h)));
 }
 
+TEST(FoxgloveMessages, TrajectoryIsThinnedKeepingTheNewest) {
+  std::vector<PoseSample> poses(12001);
+  for (std::size_t i = 0; i < poses.size(); ++i) poses[i].x_m = static_cast<double>(i);
+  const auto thin = thin_poses(poses, 5000);
+  ASSERT_LE(thin.size(), 5000u);
+  EXPECT_GE(thin.size(), 4000u);
+  EXPECT_EQ(thin.back().x_m, 12000.0);
+  for (std::size_t i = 1; i < thin.size(); ++i) EXPECT_EQ(thin[i].x_m - thin[i - 1].x_m, 3.0);  // evenly spaced
+  EXPECT_EQ(thin_poses(poses, 0).size(), poses.size());
+  const json j = json::parse(encode_trajectory(poses, 7, 100));
+  ASSERT_LE(j["poses"].size(), 100u);
+  EXPECT_EQ(j["poses"].back()["position"]["x"], 12000.0);
+  expect_valid(poses_in_frame_schema(), j.dump());
+}
+
 TEST(FoxgloveMessages, DecimatorKeepsOneSamplePerPeriod) {
   Decimator d(50.0);
   int kept = 0;

@@ -45,7 +45,9 @@ std::string encode_truth_rate(const TruthRateSample& s);
 std::string encode_laser_scan(const ScanSample& s, const PoseSample* pose);
 std::string encode_grid(const MapSample& s);
 std::string encode_pose(const PoseSample& s);
-// At most `max_poses` poses, evenly thinned, always with the newest.
+// At most `max_poses` poses (0: all), evenly thinned, always with the newest.
+std::vector<PoseSample> thin_poses(const std::vector<PoseSample>& poses, std::size_t max_poses);
+// The trajectory as foxglove.PosesInFrame, thinned to `max_poses`.
 std::string encode_trajectory(const std::vector<PoseSample>& poses, std::int64_t stamp_ns, std::size_t max_poses = 5000);
 std::string encode_health(const HealthSample& s);
 
