@@ -203,8 +203,7 @@ std::vector<ClientStats> Server::client_stats() const {
   return out;
 }
 
-void Server::accept_clients(std::vector<Event>& events) {
-  (void)events;
+void Server::accept_clients() {
   for (;;) {
     sockaddr_in sa{};
     socklen_t len = sizeof sa;
@@ -309,6 +308,7 @@ void Server::read_client(Client& c, std::vector<Event>& events) {
       }
       continue;
     }
+    if (!c.opened) continue;  // an HTTP request we refused: whatever follows is ignored
     if (c.state == Client::State::Closing && c.close_sent && c.parser.failed()) continue;  // discard
     c.parser.feed(data);
     handle_frames(c, events);
@@ -417,7 +417,7 @@ void Server::run() {
         if (!c->dead && !c->queue.empty()) flush_client(*c);
         if (!c->dead && c->queue.empty() && c->close_after_flush) c->dead = true;
       }
-      if (fds[0].revents & POLLIN) accept_clients(events);
+      if (fds[0].revents & POLLIN) accept_clients();
       for (auto it = clients_.begin(); it != clients_.end();) {
         if ((*it)->dead) {
           if ((*it)->opened) {

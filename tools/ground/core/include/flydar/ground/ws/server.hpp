@@ -102,7 +102,7 @@ class Server {
   struct Client;
   struct Event;
   void run();
-  void accept_clients(std::vector<Event>& events);
+  void accept_clients();
   void read_client(Client& c, std::vector<Event>& events);
   void handle_frames(Client& c, std::vector<Event>& events);
   void flush_client(Client& c);
