@@ -96,90 +96,83 @@ void GroundNode::publish(foxglove::Feed feed, std::int64_t stamp_ns, const std::
   foxglove_->publish(channels_.at(feed), static_cast<std::uint64_t>(std::max<std::int64_t>(stamp_ns, 0)), make);
 }
 
-void GroundNode::on_rate(const msg::RateEstimate& m) {
-  const RateSample s = from_msg(m);
-  bool ok, keep;
+template <typename Feed>
+bool GroundNode::to_view(const char* topic, Feed&& feed) {
+  bool ok;
   {
     std::lock_guard lock(mutex_);
-    ok = view_.on_rate(s, host_now_ns());
-    keep = ok && rate_decimator_.keep(s.stamp_ns);
+    ok = feed(host_now_ns());
   }
-  accepted(ok, "rate");
+  accepted(ok, topic);
+  return ok;
+}
+
+void GroundNode::on_rate(const msg::RateEstimate& m) {
+  const RateSample s = from_msg(m);
+  bool keep = false;
+  to_view("rate", [&](std::int64_t now) {
+    if (!view_.on_rate(s, now)) return false;
+    keep = rate_decimator_.keep(s.stamp_ns);
+    return true;
+  });
   if (keep) publish(foxglove::Feed::Rate, s.stamp_ns, [&] { return foxglove::encode_rate(s); });
 }
 
 void GroundNode::on_scan(const msg::PlanarScan& m) {
   const ScanSample s = from_msg(m);
-  bool ok;
-  std::optional<PoseSample> pose;
-  {
-    std::lock_guard lock(mutex_);
-    ok = view_.on_scan(s, host_now_ns());
-    pose = view_.pose();
+  std::optional<PoseSample> pose;  // the scan is drawn where SLAM last put the vehicle
+  if (to_view("scan", [&](std::int64_t now) {
+        pose = view_.pose();
+        return view_.on_scan(s, now);
+      })) {
+    publish(foxglove::Feed::Scan, s.end_ns, [&] { return foxglove::encode_laser_scan(s, pose ? &*pose : nullptr); });
   }
-  accepted(ok, "scan");
-  if (ok) publish(foxglove::Feed::Scan, s.end_ns, [&] { return foxglove::encode_laser_scan(s, pose ? &*pose : nullptr); });
 }
 
 void GroundNode::on_pose(const msg::Pose2DStamped& m) {
   const PoseSample s = from_msg(m);
-  bool ok, trajectory_due;
-  {
-    std::lock_guard lock(mutex_);
-    ok = view_.on_pose(s, host_now_ns());
-    trajectory_due = ok && trajectory_decimator_.keep(s.stamp_ns);
+  std::optional<std::vector<PoseSample>> trajectory;  // copied (thinned) under the lock when due, encoded outside
+  if (!to_view("pose", [&](std::int64_t now) {
+        if (!view_.on_pose(s, now)) return false;
+        if (trajectory_decimator_.keep(s.stamp_ns)) trajectory = foxglove::thin_poses(view_.trajectory(), kTrajectoryPoses);
+        return true;
+      })) {
+    return;
   }
-  accepted(ok, "pose");
-  if (!ok) return;
   publish(foxglove::Feed::Pose, s.stamp_ns, [&] { return foxglove::encode_pose(s); });
-  if (trajectory_due) {
-    std::vector<PoseSample> poses;
-    {
-      std::lock_guard lock(mutex_);
-      poses = foxglove::thin_poses(view_.trajectory(), kTrajectoryPoses);  // copied under the lock, encoded outside
-    }
-    publish(foxglove::Feed::Trajectory, s.stamp_ns, [&] { return foxglove::encode_trajectory(poses, s.stamp_ns, kTrajectoryPoses); });
+  if (trajectory) {
+    publish(foxglove::Feed::Trajectory, s.stamp_ns, [&] { return foxglove::encode_trajectory(*trajectory, s.stamp_ns, kTrajectoryPoses); });
   }
 }
 
 void GroundNode::on_map(const msg::OccupancyGrid& m) {
   const MapSample s = from_msg(m);
-  bool ok;
-  {
-    std::lock_guard lock(mutex_);
-    ok = view_.on_map(s, host_now_ns());
+  if (to_view("map", [&](std::int64_t now) { return view_.on_map(s, now); })) {
+    publish(foxglove::Feed::Map, s.stamp_ns, [&] { return foxglove::encode_grid(s); });
   }
-  accepted(ok, "map");
-  if (ok) publish(foxglove::Feed::Map, s.stamp_ns, [&] { return foxglove::encode_grid(s); });
 }
 
 void GroundNode::on_health(const msg::Health& m) {
   const HealthSample s = from_msg(m);
-  bool ok;
-  {
-    std::lock_guard lock(mutex_);
-    ok = view_.on_health(s, host_now_ns());
+  if (to_view("health", [&](std::int64_t now) { return view_.on_health(s, now); })) {
+    publish(foxglove::Feed::Health, s.stamp_ns, [&] { return foxglove::encode_health(s); });
   }
-  accepted(ok, "health");
-  if (ok) publish(foxglove::Feed::Health, s.stamp_ns, [&] { return foxglove::encode_health(s); });
 }
 
 void GroundNode::on_truth_rate(const msg::TruthRate& m) {
   const TruthRateSample s = from_msg(m);
-  bool ok, keep;
-  {
-    std::lock_guard lock(mutex_);
-    ok = view_.on_truth_rate(s, host_now_ns());
-    keep = ok && truth_decimator_.keep(s.stamp_ns);  // truth comes at the IMU rate: thinned like the estimate
-  }
-  accepted(ok, "truth/rate");
+  bool keep = false;  // truth comes at the IMU rate: thinned like the estimate
+  to_view("truth/rate", [&](std::int64_t now) {
+    if (!view_.on_truth_rate(s, now)) return false;
+    keep = truth_decimator_.keep(s.stamp_ns);
+    return true;
+  });
   if (keep) publish(foxglove::Feed::TruthRate, s.stamp_ns, [&] { return foxglove::encode_truth_rate(s); });
 }
 
 void GroundNode::on_truth_pose(const msg::TruthPose& m) {
   const TruthPoseSample s = from_msg(m);
-  std::lock_guard lock(mutex_);
-  accepted(view_.on_truth_pose(s, host_now_ns()), "truth/pose");
+  to_view("truth/pose", [&](std::int64_t now) { return view_.on_truth_pose(s, now); });
 }
 
 void GroundNode::snapshot(const char* why) {

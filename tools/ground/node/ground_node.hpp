@@ -46,6 +46,9 @@ class GroundNode {
   void on_truth_rate(const msg::TruthRate& m);
   void on_truth_pose(const msg::TruthPose& m);
   void accepted(bool ok, const char* topic);
+  // Runs feed(arrival_ns) under the lock (it hands the sample to view_) and counts the outcome.
+  template <typename Feed>
+  bool to_view(const char* topic, Feed&& feed);
   void publish(foxglove::Feed feed, std::int64_t stamp_ns, const std::function<std::string()>& make);
   void snapshot(const char* why);
   void show(bool tty_screen);
