@@ -3,7 +3,10 @@
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <poll.h>
+#include <pty.h>
 #include <signal.h>
+#include <sys/wait.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -312,6 +315,64 @@ TEST(GroundTwoProcess, IndependentClientReceivesTheGrid) {
   EXPECT_NE(out.find("\"frame_id\":\"map\",\"column_count\":60,\"data_bytes\":2400"), std::string::npos) << out;
   EXPECT_NE(out.find("closed code=1000"), std::string::npos) << out;
   EXPECT_EQ(ground.stop(), 0);
+}
+
+// On a terminal: the full-screen view, 's' writes a snapshot, 'q' quits with exit code 0.
+TEST(GroundTwoProcess, TerminalKeysSnapshotAndQuit) {
+  Publisher pub;
+  ASSERT_TRUE(pub.map.write(make_map(1)));
+  const std::string dir = testing::temp_dir("ground-keys");
+  const std::string exe = bin_path("flydar-ground");
+  const std::string domain = std::to_string(testing::unique_domain());
+  winsize size{50, 160, 0, 0};
+  int master = -1;
+  const pid_t pid = ::forkpty(&master, nullptr, nullptr, &size);
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::setenv("FLYDAR_DDS_DOMAIN", domain.c_str(), 1);
+    ::execl(exe.c_str(), exe.c_str(), "--foxglove-port", "0", "--snapshot-dir", dir.c_str(), "--no-exit-snapshot",
+            "--duration-s", "60", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::string screen;
+  // Reads what the terminal shows until `needle` appears (the child must never block on a full pty).
+  auto read_until = [&](const std::string& needle, std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      pollfd p{master, POLLIN, 0};
+      if (::poll(&p, 1, 50) > 0) {
+        char buf[4096];
+        const ssize_t n = ::read(master, buf, sizeof buf);
+        if (n <= 0) return screen.find(needle) != std::string::npos;
+        screen.append(buf, static_cast<std::size_t>(n));
+      }
+      if (screen.find(needle) != std::string::npos) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(read_until("MAP       60 x 40 cells", 20s)) << screen.substr(screen.size() > 3000 ? screen.size() - 3000 : 0);
+  EXPECT_NE(screen.find("\x1b[H\x1b[2J"), std::string::npos);  // redrawn in place
+  EXPECT_NE(screen.find("[s] snapshot   [q] quit"), std::string::npos);
+  ASSERT_EQ(::write(master, "s", 1), 1);
+  EXPECT_TRUE(read_until("snapshot (key)", 10s));
+  EXPECT_FALSE(find_file(dir, "_map.yaml").empty());
+  ASSERT_EQ(::write(master, "q", 1), 1);
+  int status = -1;
+  bool ended = false;
+  for (const auto end = std::chrono::steady_clock::now() + 10s; !ended && std::chrono::steady_clock::now() < end;) {
+    ended = ::waitpid(pid, &status, WNOHANG) == pid;
+    if (!ended) read_until("\x01never", 20ms);  // keep draining; returns at once when the pty is gone
+    std::this_thread::sleep_for(5ms);
+  }
+  if (!ended) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    ADD_FAILURE() << "'q' did not end flydar-ground";
+  } else {
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  }
+  ::close(master);
+  fs::remove_all(dir);
 }
 
 TEST(GroundTwoProcess, ExitCodes) {
