@@ -3,6 +3,11 @@
 #   core/  flydar_ground_core: view model, link statistics, terminal rendering, snapshots,
 #          Foxglove protocol and messages, the WebSocket server (POSIX sockets). No DDS.
 #   node/  flydar-ground: DDS readers -> core, plus the message conversions.
+if(NOT TARGET flydar_map)
+  # common/map comes with the simulator's branch; until it is merged there is nothing to build here.
+  message(STATUS "tools/ground: skipped, it needs flydar_map (common/map)")
+  return()
+endif()
 find_package(OpenSSL REQUIRED)          # SHA-1 of the WebSocket handshake (libssl-dev)
 find_package(nlohmann_json 3 REQUIRED)  # nlohmann-json3-dev
 

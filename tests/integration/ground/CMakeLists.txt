@@ -1,5 +1,8 @@
 # flydar-ground against a publisher process over DDS, with WebSocket clients (our own and, when
 # Node.js is installed, Node's built-in WebSocket as an independent implementation).
+if(NOT TARGET flydar-ground)
+  return()  # tools/ground was skipped (see its CMakeLists.txt)
+endif()
 find_package(nlohmann_json 3 REQUIRED)
 flydar_add_gtest(ground_two_process
   SOURCES ground_test.cpp
