@@ -94,3 +94,11 @@ function(flydar_add_subdirectories parent)
     endif()
   endforeach()
 endfunction()
+
+# flydar_test_depends(test_target dep ...): the test needs these executables built first. A no-op
+# when tests are not built (FLYDAR_BUILD_TESTS=OFF), so such configurations still configure.
+function(flydar_test_depends test_target)
+  if(TARGET ${test_target})
+    add_dependencies(${test_target} ${ARGN})
+  endif()
+endfunction()

@@ -8,4 +8,4 @@ flydar_add_gtest(system_two_hosts
   LABELS system
   TIMEOUT 300
   SERIAL)
-add_dependencies(test-system_two_hosts flydar-contract flydar-launch)
+flydar_test_depends(test-system_two_hosts flydar-contract flydar-launch)

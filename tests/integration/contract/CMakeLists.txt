@@ -3,4 +3,4 @@ flydar_add_gtest(contract_two_process
   DEPS flydar_test_support
   LABELS integration
   TIMEOUT 120)
-add_dependencies(test-contract_two_process flydar-contract)
+flydar_test_depends(test-contract_two_process flydar-contract)

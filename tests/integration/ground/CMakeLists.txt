@@ -11,4 +11,4 @@ flydar_add_gtest(ground_two_process
   TIMEOUT 120)
 target_compile_definitions(test-ground_two_process PRIVATE
   FLYDAR_GROUND_JS_CLIENT="${CMAKE_CURRENT_SOURCE_DIR}/foxglove_client.mjs")
-add_dependencies(test-ground_two_process flydar-ground)
+flydar_test_depends(test-ground_two_process flydar-ground)

@@ -19,5 +19,5 @@ flydar_add_gtest(mcap-record-play
   DEPS flydar_record_core flydar_test_support
   LABELS integration TIMEOUT 300)
 if(TARGET test-mcap-record-play)
-  add_dependencies(test-mcap-record-play flydar-record flydar-play flydar-contract)
+  flydar_test_depends(test-mcap-record-play flydar-record flydar-play flydar-contract)
 endif()

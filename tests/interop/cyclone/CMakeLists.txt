@@ -20,4 +20,4 @@ flydar_add_gtest(cyclone_interop
   DEPS flydar_test_support
   LABELS integration
   TIMEOUT 120)
-add_dependencies(test-cyclone_interop cyclone-subscriber flydar-contract)
+flydar_test_depends(test-cyclone_interop cyclone-subscriber flydar-contract)

@@ -10,4 +10,4 @@ flydar_add_gtest(sim_convert SOURCES convert_test.cpp DEPS flydar_sim_app)
 # flydar-sim as a process (files, pty, UDP, DDS); needs the executable built.
 flydar_add_gtest(sim_app SOURCES sim_app_test.cpp DEPS flydar_sim_app flydar_test_support
   LABELS integration TIMEOUT 180)
-add_dependencies(test-sim_app flydar-sim)
+flydar_test_depends(test-sim_app flydar-sim)
