@@ -1,0 +1,6 @@
+# flydar-slam: 2D graph SLAM (core library, CARMEN reader, node, benchmark). See README.md.
+find_package(Ceres 2.1 REQUIRED)
+add_subdirectory(carmen)
+add_subdirectory(core)
+add_subdirectory(node)
+add_subdirectory(bench)

@@ -1,0 +1,173 @@
+// bench-slam: the SLAM core on the public 2D benchmark (Kümmerle et al. 2009), beside
+// Cartographer's published numbers. Each (dataset, odometry on/off) runs in its own child process
+// so that its wall time, CPU time and peak RSS are its own.
+//
+//   bench-slam [--data DIR] [--datasets intel,aces,...] [--modes off,on] [--config FILE.yaml]
+//              [--out DIR]
+//   DIR: default $FLYDAR_DATA, else ../shared/data/slam-benchmark from the repository root.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "flydar/common/cli.hpp"
+#include "flydar/eval/slam/metrics.hpp"
+#include "flydar/slam/config.hpp"
+#include "flydar/slam/map_io.hpp"
+#include "offline.hpp"
+
+namespace fs = std::filesystem;
+using namespace flydar;
+
+namespace {
+
+struct Dataset {
+  std::string name, log, relations, title;
+  double carto_t, carto_t_std, carto_r, carto_r_std, carto_ratio;  // ratio 0: not published
+};
+
+const std::vector<Dataset> kDatasets = {
+    {"intel", "intel.clf.gz", "intel.relations", "Intel", 0.0229, 0.0239, 0.453, 1.335, 2691.0 / 179.0},
+    {"aces", "aces.clf.gz", "aces.relations", "ACES", 0.0375, 0.0426, 0.373, 0.469, 1366.0 / 41.0},
+    {"mit-csail", "mit-csail.clf.gz", "mit-csail.relations", "MIT CSAIL", 0.0319, 0.0363, 0.369, 0.365,
+     424.0 / 35.0},
+    {"fr079", "fr079.clf.gz", "fr079.relations", "Freiburg 079", 0.0452, 0.0354, 0.538, 0.718, 1061.0 / 62.0},
+    {"fr-clinic", "fr-clinic.clf.gz", "fr-clinic.relations", "Freiburg hospital", 0.1078, 0.1943, 0.747, 2.047, 0.0},
+};
+
+std::string default_data_dir() {
+  if (const char* env = std::getenv("FLYDAR_DATA")) return env;
+  for (const char* rel : {"/../shared/data/slam-benchmark", "/../../shared/data/slam-benchmark"}) {
+    const fs::path p = fs::path(std::string(FLYDAR_SOURCE_DIR) + rel);
+    if (fs::exists(p)) return fs::weakly_canonical(p).string();
+  }
+  return std::string(FLYDAR_SOURCE_DIR) + "/../shared/data/slam-benchmark";
+}
+
+// Child: runs one dataset and prints "key value" lines to fd.
+void run_child(const Dataset& d, const std::string& dir, bool odometry, const slam::SlamConfig& base,
+               const std::string& out_dir, int fd) {
+  slam::SlamConfig config = base;
+  config.use_odometry = odometry;
+  slam::Slam s(config);
+  const auto r = slam::run_offline(dir + "/" + d.log, s);
+  const auto relations = eval::slam::read_relations(dir + "/" + d.relations);
+  const auto m = eval::slam::relation_metric(r.trajectory, relations);
+  std::ostringstream o;
+  o << "t " << m.translation_m.mean << " ts " << m.translation_m.std << " r " << m.rotation_deg.mean << " rs "
+    << m.rotation_deg.std << " n " << m.relations << " missing " << m.missing << " dur " << r.data_duration_s
+    << " scans " << r.scans_read << " accepted " << r.counters.scans_accepted << " nodes " << r.counters.nodes
+    << " submaps " << r.counters.submaps << " loops " << r.counters.loop_closures << " searches "
+    << r.counters.loop_searches << "\n";
+  if (!out_dir.empty()) {
+    const std::string stem = out_dir + "/" + d.name + (odometry ? "-odom" : "-noodom");
+    slam::write_tum(stem + ".tum", r.trajectory);
+    const auto map = s.map();
+    auto image = slam::render_map(map, 1);
+    std::vector<slam::Rigid2> path;
+    for (const auto& p : r.trajectory) path.push_back(p.pose);
+    slam::draw_path(image, map, 1, path, {220, 30, 30});
+    slam::write_png(stem + ".png", image);
+  }
+  const std::string text = o.str();
+  if (::write(fd, text.data(), text.size()) < 0) std::_Exit(3);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return cli::guarded_main("bench-slam", [&] {
+    CLI::App app{"SLAM benchmark on the Kümmerle et al. 2009 datasets, beside Cartographer"};
+    std::string data = default_data_dir(), datasets = "intel,aces,mit-csail,fr079,fr-clinic", modes = "off,on";
+    std::string config_path, out_dir;
+    app.add_option("--data", data, "benchmark folder")->capture_default_str();
+    app.add_option("--datasets", datasets, "comma-separated names")->capture_default_str();
+    app.add_option("--modes", modes, "odometry modes: off, on or off,on")->capture_default_str();
+    app.add_option("--config", config_path, "SLAM configuration YAML (default: built-in defaults)");
+    app.add_option("--out", out_dir, "folder for trajectories (TUM) and map pictures (PNG)");
+    if (auto rc = cli::parse(app, argc, argv)) return *rc;
+    slam::SlamConfig config;
+    if (!config_path.empty()) config = slam::load_slam_config_file(config_path);
+    if (!fs::exists(data)) {
+      std::printf("benchmark data folder '%s' is absent: nothing measured\n", data.c_str());
+      return 1;
+    }
+    if (!out_dir.empty()) fs::create_directories(out_dir);
+    std::printf("data: %s\n", data.c_str());
+    std::printf("%-18s %-5s %-21s %-21s %-15s %-15s %8s %8s %7s %6s %6s\n", "dataset", "odom", "trans err m (ours)",
+                "trans err m (carto)", "rot deg (ours)", "rot deg (carto)", "ratio", "carto", "RSS MB", "loops",
+                "nodes");
+    int failures = 0;
+    for (const auto& d : kDatasets) {
+      if (("," + datasets + ",").find("," + d.name + ",") == std::string::npos) continue;
+      for (const bool odom : {false, true}) {
+        if (("," + modes + ",").find(odom ? ",on," : ",off,") == std::string::npos) continue;
+        int fds[2];
+        if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+        std::fflush(stdout);
+        const auto t0 = std::chrono::steady_clock::now();
+        const pid_t pid = ::fork();
+        if (pid == 0) {
+          ::close(fds[0]);
+          try {
+            run_child(d, data, odom, config, out_dir, fds[1]);
+          } catch (const std::exception& e) {
+            std::fprintf(stderr, "bench-slam: %s: %s\n", d.name.c_str(), e.what());
+            std::_Exit(2);
+          }
+          std::_Exit(0);
+        }
+        ::close(fds[1]);
+        std::string text;
+        char buf[4096];
+        ssize_t k;
+        while ((k = ::read(fds[0], buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(k));
+        ::close(fds[0]);
+        int status = 0;
+        struct rusage ru {};
+        ::wait4(pid, &status, 0, &ru);
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+          std::printf("%-18s %-5s FAILED (status %d)\n", d.title.c_str(), odom ? "on" : "off", status);
+          ++failures;
+          continue;
+        }
+        std::istringstream in(text);
+        std::string key;
+        double t = 0, ts = 0, r = 0, rs = 0, dur = 0, loops = 0, nodes = 0, v = 0;
+        while (in >> key >> v) {
+          if (key == "t") t = v;
+          if (key == "ts") ts = v;
+          if (key == "r") r = v;
+          if (key == "rs") rs = v;
+          if (key == "dur") dur = v;
+          if (key == "loops") loops = v;
+          if (key == "nodes") nodes = v;
+        }
+        char ours_t[32], carto_t[32], ours_r[32], carto_r[32], carto_ratio[16];
+        std::snprintf(ours_t, sizeof ours_t, "%.4f +- %.4f", t, ts);
+        std::snprintf(carto_t, sizeof carto_t, "%.4f +- %.4f", d.carto_t, d.carto_t_std);
+        std::snprintf(ours_r, sizeof ours_r, "%.3f +- %.3f", r, rs);
+        std::snprintf(carto_r, sizeof carto_r, "%.3f +- %.3f", d.carto_r, d.carto_r_std);
+        if (d.carto_ratio > 0) {
+          std::snprintf(carto_ratio, sizeof carto_ratio, "%.1fx", d.carto_ratio);
+        } else {
+          std::snprintf(carto_ratio, sizeof carto_ratio, "-");
+        }
+        std::printf("%-18s %-5s %-21s %-21s %-15s %-15s %7.1fx %8s %7.0f %6.0f %6.0f%s\n", d.title.c_str(),
+                    odom ? "on" : "off", ours_t, carto_t, ours_r, carto_r, dur / wall, carto_ratio,
+                    static_cast<double>(ru.ru_maxrss) / 1024.0, loops, nodes, t <= d.carto_t ? "" : "  (worse)");
+        std::fflush(stdout);
+      }
+    }
+    return failures ? 1 : 0;
+  });
+}

@@ -1,0 +1,9 @@
+# flydar_slam_core: the SLAM core (no DDS, deterministic, given the time).
+flydar_add_library(flydar_slam_core
+  SOURCES
+    src/grid.cpp src/range_inserter.cpp src/point_filter.cpp src/scan_preparation.cpp
+    src/correlative_matcher.cpp src/refine_matcher.cpp src/fast_matcher.cpp src/submaps.cpp
+    src/local_tracker.cpp src/pose_graph_optimizer.cpp src/pose_graph.cpp src/occupancy_map.cpp
+    src/slam.cpp src/config.cpp src/tum.cpp src/map_io.cpp
+  PUBLIC_DEPS flydar_common Eigen3::Eigen
+  PRIVATE_DEPS Ceres::ceres PNG::PNG)

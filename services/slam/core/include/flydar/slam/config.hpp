@@ -1,0 +1,74 @@
+#pragma once
+// The one configuration of the SLAM core, for every dataset and for Flydar flights. Facts of the
+// sensor (beam count, angles, maximum range) come from each scan, never from here.
+#include <string>
+
+#include "flydar/common/config.hpp"
+
+namespace flydar::slam {
+
+struct SlamConfig {
+  // ---- scan preparation
+  double hit_range_max_m = 30.0;      // returns farther than this are not used (sensor max comes from the scan)
+  double hit_range_min_m = 0.1;       // returns nearer than this are dropped (self hits)
+  double free_ray_length_m = 0.0;     // no-return beams mark free space up to this length (0: off)
+  double voxel_m = 0.025;             // voxel filter of the inserted points
+  int match_points_min = 200;         // adaptive voxel filter of the points used for local matching
+  double match_voxel_max_m = 0.5;
+  int loop_points_min = 100;          // adaptive voxel filter of the points used for loop closure
+  double loop_voxel_max_m = 0.9;
+  int scan_points_min = 10;           // scans with fewer usable returns are rejected
+
+  // ---- submaps
+  double resolution_m = 0.05;
+  int scans_per_submap = 90;          // each submap receives 2x this many scans
+  double hit_probability = 0.55;
+  double miss_probability = 0.49;
+
+  // ---- local matching
+  double motion_max_time_s = 5.0;     // motion filter: a scan becomes a node after this long,
+  double motion_max_distance_m = 0.2; // or this much motion,
+  double motion_max_angle_rad = 0.0174533;  // or this much rotation
+  double correlative_linear_window_m = 0.1;
+  double correlative_angular_window_rad = 0.35;
+  double correlative_min_angular_step_rad = 0.0;
+  double correlative_translation_cost = 0.1;
+  double correlative_rotation_cost = 0.1;
+  double refine_occupied_weight = 1.0;
+  double refine_translation_weight = 10.0;
+  double refine_rotation_weight = 40.0;
+  int refine_max_iterations = 20;
+  double max_speed_m_s = 10.0;        // a match implying more is a "huge jump": rejected and counted
+  double max_turn_rate_rad_s = 20.0;
+
+  // ---- loop closure
+  int branch_depth = 7;
+  double loop_max_distance_m = 15.0;  // submaps farther than this from a node are not searched
+  double loop_linear_window_m = 7.0;
+  double loop_angular_window_rad = 0.52;
+  double loop_min_score = 0.55;
+  double loop_sampling_ratio = 0.3;   // fraction of (node, submap) pairs searched
+  double loop_translation_weight = 1.1e4;
+  double loop_rotation_weight = 1e5;
+  double loop_huber_scale = 10.0;
+
+  // ---- pose graph
+  int optimize_every_n_nodes = 90;
+  int optimizer_max_iterations = 50;
+  double intra_translation_weight = 5e2;   // node in the submaps it was inserted into
+  double intra_rotation_weight = 1.6e3;
+  double local_translation_weight = 1e5;   // consecutive nodes, from local matching
+  double local_rotation_weight = 1e5;
+  double odometry_translation_weight = 1e5;  // consecutive nodes, from odometry (when used)
+  double odometry_rotation_weight = 1e5;
+
+  // ---- input
+  bool use_odometry = false;          // use the scans' odometry (prediction and graph constraints)
+};
+
+// Reads the keys of `map` into `config` (unknown keys are left for map.finish() to reject).
+void load_slam_config(ConfigMap& map, SlamConfig& config);
+// Loads a YAML file (ConfigError naming file and key on any problem).
+SlamConfig load_slam_config_file(const std::string& path);
+
+}  // namespace flydar::slam

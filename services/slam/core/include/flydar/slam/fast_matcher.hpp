@@ -1,0 +1,63 @@
+#pragma once
+// Branch-and-bound correlative scan matching for loop closure (Hess et al., "Real-Time Loop Closure
+// in 2D LIDAR SLAM", ICRA 2016, section V.C, algorithms 2 and 3). A stack of precomputed grids
+// holds, at height h, the maximum probability over each 2^h x 2^h block of cells; a candidate that
+// covers 2^h x 2^h translations is bounded from above by its score on the height-h grid. Candidates
+// are expanded depth first, best first, and pruned against the best leaf found so far, so the
+// result equals the exhaustive search over the window at a fraction of its cost.
+#include <cstdint>
+#include <vector>
+
+#include "flydar/slam/correlative_matcher.hpp"
+#include "flydar/slam/grid.hpp"
+#include "flydar/slam/scan.hpp"
+
+namespace flydar::slam {
+
+struct FastMatchOptions {
+  double linear_window_m = 7.0;      // +- around the initial guess (per axis)
+  double angular_window_rad = 0.52;  // +- around the initial guess
+  double min_score = 0.55;           // best leaf must score above this
+  double min_angular_step_rad = 0.0;
+};
+
+class FastMatcher {
+ public:
+  FastMatcher(const ProbabilityGrid& grid, int depth);
+
+  // Best pose T_grid_sensor within the window around `initial`, if any scores above min_score.
+  MatchResult match(const Rigid2& initial, const PointCloud& points, const FastMatchOptions& options) const;
+  // As match(), over the whole grid and every angle.
+  MatchResult match_full(const PointCloud& points, double min_score) const;
+
+  std::size_t memory_bytes() const;
+  int depth() const { return static_cast<int>(levels_.size()); }
+
+ private:
+  struct Level {
+    int offset = 0;  // cells: level cell (0,0) is grid cell (-offset, -offset)
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> cells;
+    int at(int x, int y) const {
+      x += offset;
+      y += offset;
+      if (x < 0 || y < 0 || x >= width || y >= height) return 0;
+      return cells[static_cast<std::size_t>(y) * width + x];
+    }
+  };
+  struct Candidate {
+    int angle = 0;  // index into the rotated scans
+    int dx = 0, dy = 0;
+    float score = 0;
+  };
+  MatchResult search(const Rigid2& initial, const PointCloud& points, double linear_window_m,
+                     double angular_window_rad, double min_score, double min_step) const;
+  float score(const Level& level, const std::vector<Eigen::Array2i>& scan, int dx, int dy) const;
+
+  double resolution_;
+  Eigen::Vector2d origin_;
+  int width_, height_;
+  std::vector<Level> levels_;  // levels_[h]: blocks of 2^h cells
+};
+
+}  // namespace flydar::slam

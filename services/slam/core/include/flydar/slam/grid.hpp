@@ -1,0 +1,73 @@
+#pragma once
+// Probability grid: occupancy probabilities of square cells, stored as 15-bit values so that a
+// hit or miss update is a table lookup (the representation of Hess et al., "Real-Time Loop Closure
+// in 2D LIDAR SLAM", ICRA 2016, section IV). Value 0 means unknown; 1..32767 map linearly onto
+// [kMinProbability, kMaxProbability]. The grid grows (doubling) to include new points.
+#include <Eigen/Core>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace flydar::slam {
+
+constexpr float kMinProbability = 0.1f;
+constexpr float kMaxProbability = 0.9f;
+constexpr std::uint16_t kUnknownValue = 0;
+constexpr std::uint16_t kUpdateMarker = 1u << 15;
+
+std::uint16_t probability_to_value(float p);
+float value_to_probability(std::uint16_t v);           // unknown -> kMinProbability
+const std::vector<float>& value_to_probability_table();  // 32768 entries, unknown -> kMinProbability
+// Table of v -> value after one observation with odds(`p`) (update markers added), size 32768.
+std::vector<std::uint16_t> odds_update_table(float p);
+
+class ProbabilityGrid {
+ public:
+  // A grid of `cells` x `cells` centred on `center` (m).
+  ProbabilityGrid(double resolution_m, const Eigen::Vector2d& center, int cells = 128);
+
+  double resolution() const { return resolution_; }
+  const Eigen::Vector2d& origin() const { return origin_; }  // outer corner of cell (0, 0)
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+  // Cell containing point p (may lie outside the grid).
+  Eigen::Array2i cell_of(const Eigen::Vector2f& p) const {
+    return {static_cast<int>(std::floor((static_cast<double>(p.x()) - origin_.x()) * inv_resolution_)),
+            static_cast<int>(std::floor((static_cast<double>(p.y()) - origin_.y()) * inv_resolution_))};
+  }
+  Eigen::Vector2d cell_center(int ix, int iy) const {
+    return origin_ + resolution_ * Eigen::Vector2d(ix + 0.5, iy + 0.5);
+  }
+  bool contains(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < width_ && iy < height_; }
+  std::uint16_t value(int ix, int iy) const { return contains(ix, iy) ? cells_[index(ix, iy)] : kUnknownValue; }
+  float probability(int ix, int iy) const { return value_to_probability(value(ix, iy)); }
+  std::uint16_t& mutable_value(int ix, int iy) { return cells_[index(ix, iy)]; }
+  std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * width_ + ix; }
+  const std::vector<std::uint16_t>& values() const { return cells_; }
+  std::vector<std::uint16_t>& mutable_values() { return cells_; }
+
+  // Grows (by doubling, keeping cells aligned) until p lies inside with `margin` cells to spare.
+  void grow_to_include(const Eigen::Vector2f& p, int margin = 2);
+  // Cells that were ever updated: [min, max] inclusive; empty() if none.
+  struct Box {
+    int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+    bool empty() const { return x1 < x0; }
+  };
+  Box known_box() const;
+  void note_known(int ix, int iy);
+  std::size_t memory_bytes() const { return cells_.capacity() * sizeof(std::uint16_t); }
+  // Frees spare capacity and crops the grid to its known cells plus `margin`.
+  void crop_to_known(int margin = 2);
+
+ private:
+  double resolution_;
+  double inv_resolution_;
+  Eigen::Vector2d origin_;
+  int width_, height_;
+  std::vector<std::uint16_t> cells_;
+  Box known_;
+};
+
+}  // namespace flydar::slam

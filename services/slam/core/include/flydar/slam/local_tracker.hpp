@@ -1,0 +1,57 @@
+#pragma once
+// Local SLAM (Hess et al., ICRA 2016, sections IV-V): predicts the pose of each scan (odometry if
+// given, else constant velocity), matches the scan against the older active submap (correlative
+// search, then continuous refinement), and, when the motion filter lets it through, inserts it into
+// the active submaps and hands it on as a node of the pose graph. Poses are in the local frame,
+// which drifts; the pose graph corrects it.
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "flydar/slam/config.hpp"
+#include "flydar/slam/submaps.hpp"
+
+namespace flydar::slam {
+
+struct NodeInfo {
+  Rigid2 local_pose;                               // T_local_sensor
+  PointCloud returns;                              // sensor frame (for the map)
+  PointCloud misses;
+  PointCloud loop_points;                          // sensor frame, reduced for loop closure
+  std::vector<std::shared_ptr<Submap>> submaps;    // the submaps it was inserted into
+  std::shared_ptr<Submap> finished;                // a submap finished by this insertion
+};
+
+struct LocalResult {
+  bool ok = false;
+  std::string reject_reason;  // when !ok: "huge_jump", "too_few_points"
+  Rigid2 local_pose;
+  double score = 0.0;         // mean probability of the matched points (0 before the first submap)
+  std::optional<NodeInfo> node;
+};
+
+class LocalTracker {
+ public:
+  explicit LocalTracker(const SlamConfig& config);
+  // `data` in the sensor frame; `odometry` the scan's odometry pose if it is to be used.
+  LocalResult add(std::int64_t stamp_ns, const RangeData& data, const std::optional<Rigid2>& odometry);
+
+ private:
+  Rigid2 predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const;
+  bool motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const;
+
+  SlamConfig config_;
+  ActiveSubmaps submaps_;
+  bool have_pose_ = false;
+  std::int64_t last_stamp_ns_ = 0;
+  Rigid2 last_pose_;
+  std::optional<Rigid2> last_odometry_;
+  std::int64_t prev_stamp_ns_ = 0;  // the scan before the last (for constant velocity)
+  Rigid2 prev_pose_;
+  bool have_prev_ = false;
+  bool have_node_ = false;
+  std::int64_t node_stamp_ns_ = 0;
+  Rigid2 node_pose_;
+};
+
+}  // namespace flydar::slam

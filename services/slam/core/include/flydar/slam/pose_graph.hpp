@@ -1,0 +1,72 @@
+#pragma once
+// Global SLAM (Hess et al., ICRA 2016, section V): nodes (scans that passed the motion filter) and
+// submaps with global poses; constraints from local matching (node in the submaps it was inserted
+// into, consecutive nodes, odometry) and from loop closure: each new node is searched for in the
+// finished submaps near it, and each newly finished submap for the older nodes near it, with the
+// branch-and-bound matcher then the continuous refinement. Every `optimize_every_n_nodes` nodes the
+// whole graph is optimised (sparse pose adjustment). Runs in the caller's thread, deterministic.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "flydar/slam/config.hpp"
+#include "flydar/slam/local_tracker.hpp"
+#include "flydar/slam/pose_graph_optimizer.hpp"
+
+namespace flydar::slam {
+
+struct GraphNode {
+  std::int64_t stamp_ns = 0;
+  Rigid2 local_pose;   // T_local_sensor
+  Rigid2 global_pose;  // T_global_sensor
+  std::optional<Rigid2> odometry;
+  PointCloud returns;  // sensor frame
+  PointCloud misses;
+  PointCloud loop_points;
+};
+
+struct GraphSubmap {
+  std::shared_ptr<Submap> submap;
+  Rigid2 global_pose;  // T_global_submap
+  std::vector<int> nodes;  // nodes inserted into it
+  int search_pulses = 0;   // loop-closure sampling
+  int searches = 0;
+};
+
+struct PoseGraphStats {
+  std::uint64_t loop_searches = 0;
+  std::uint64_t loop_closures = 0;
+  std::uint64_t optimizations = 0;
+};
+
+class PoseGraph {
+ public:
+  explicit PoseGraph(const SlamConfig& config);
+  // Adds a node from local SLAM; returns its index. True in *loop_closed when this call closed a loop.
+  int add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optional<Rigid2>& odometry, bool* loop_closed);
+  // Optimises the whole graph now.
+  void optimize();
+
+  const std::vector<GraphNode>& nodes() const { return nodes_; }
+  const std::vector<GraphSubmap>& submaps() const { return submaps_; }
+  // T_global_local: maps the newest local poses into the global frame.
+  Rigid2 global_from_local() const;
+  const PoseGraphStats& stats() const { return stats_; }
+  std::size_t memory_bytes() const;
+
+ private:
+  int submap_index(const Submap* submap) const;
+  bool sample(GraphSubmap& s);
+  bool search(int node, int submap);
+
+  SlamConfig config_;
+  std::vector<GraphNode> nodes_;
+  std::vector<GraphSubmap> submaps_;
+  std::vector<RelativeConstraint> constraints_;
+  int nodes_since_optimization_ = 0;
+  bool loops_since_optimization_ = false;
+  PoseGraphStats stats_;
+};
+
+}  // namespace flydar::slam

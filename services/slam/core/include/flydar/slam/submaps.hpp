@@ -1,0 +1,49 @@
+#pragma once
+// Local submaps (Hess et al., ICRA 2016, section IV): probability grids in the local frame, axis
+// aligned, each built from 2 N consecutive scans. Two are active at a time, offset by N scans:
+// every scan is inserted into both, the older one (more complete) is the matching target, and
+// when it has 2 N scans it is finished (never changes again, gets its branch-and-bound grids) and
+// the next one is started.
+#include <memory>
+#include <vector>
+
+#include "flydar/slam/fast_matcher.hpp"
+#include "flydar/slam/grid.hpp"
+#include "flydar/slam/range_inserter.hpp"
+
+namespace flydar::slam {
+
+struct Submap {
+  Submap(double resolution_m, const Eigen::Vector2d& first_origin) : origin(first_origin), grid(resolution_m, first_origin) {}
+  // T_local_submap: a translation to the first scan's origin; the grid is in local coordinates.
+  Rigid2 local_pose() const { return {origin.x(), origin.y(), 0.0}; }
+
+  Eigen::Vector2d origin;
+  ProbabilityGrid grid;
+  int num_scans = 0;
+  bool finished = false;
+  std::unique_ptr<FastMatcher> matcher;  // built when finished
+};
+
+class ActiveSubmaps {
+ public:
+  ActiveSubmaps(double resolution_m, int scans_per_submap, float hit_probability, float miss_probability,
+                int branch_depth);
+  // Inserts a scan (points in the local frame). Returns a submap finished by this insertion, if any.
+  std::shared_ptr<Submap> insert(const Eigen::Vector2f& origin, const PointCloud& returns, const PointCloud& misses);
+  // The matching target (nullptr before the first insertion).
+  const Submap* target() const { return active_.empty() ? nullptr : active_.front().get(); }
+  const std::vector<std::shared_ptr<Submap>>& active() const { return active_; }
+  // Submaps the latest insert() went into (in creation order).
+  const std::vector<std::shared_ptr<Submap>>& last_inserted() const { return last_inserted_; }
+
+ private:
+  double resolution_;
+  int scans_per_submap_;
+  int branch_depth_;
+  RangeInserter inserter_;
+  std::vector<std::shared_ptr<Submap>> active_;
+  std::vector<std::shared_ptr<Submap>> last_inserted_;
+};
+
+}  // namespace flydar::slam

@@ -1,0 +1,148 @@
+#include "flydar/slam/fast_matcher.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+namespace flydar::slam {
+namespace {
+
+std::uint8_t to_byte(float p) {
+  return static_cast<std::uint8_t>(std::lround(255.0f * (p - kMinProbability) / (kMaxProbability - kMinProbability)));
+}
+
+}  // namespace
+
+FastMatcher::FastMatcher(const ProbabilityGrid& grid, int depth)
+    : resolution_(grid.resolution()), origin_(grid.origin()), width_(grid.width()), height_(grid.height()) {
+  Level base;
+  base.width = width_;
+  base.height = height_;
+  base.cells.resize(static_cast<std::size_t>(width_) * height_);
+  for (std::size_t i = 0; i < base.cells.size(); ++i) base.cells[i] = to_byte(value_to_probability(grid.values()[i]));
+  levels_.push_back(std::move(base));
+  // Level h from level h-1: max of four blocks of 2^(h-1) cells (a block starting at x covers
+  // cells x .. x + 2^h - 1, so the grid grows by 2^(h-1) on the low side).
+  for (int h = 1; h < depth; ++h) {
+    const Level& prev = levels_.back();
+    const int half = 1 << (h - 1);
+    Level next;
+    next.offset = prev.offset + half;
+    next.width = prev.width + half;
+    next.height = prev.height + half;
+    next.cells.resize(static_cast<std::size_t>(next.width) * next.height);
+    for (int y = 0; y < next.height; ++y) {
+      const int gy = y - next.offset;  // grid coordinates
+      for (int x = 0; x < next.width; ++x) {
+        const int gx = x - next.offset;
+        const int m = std::max(std::max(prev.at(gx, gy), prev.at(gx + half, gy)),
+                               std::max(prev.at(gx, gy + half), prev.at(gx + half, gy + half)));
+        next.cells[static_cast<std::size_t>(y) * next.width + x] = static_cast<std::uint8_t>(m);
+      }
+    }
+    levels_.push_back(std::move(next));
+  }
+}
+
+std::size_t FastMatcher::memory_bytes() const {
+  std::size_t n = 0;
+  for (const auto& l : levels_) n += l.cells.capacity();
+  return n;
+}
+
+float FastMatcher::score(const Level& level, const std::vector<Eigen::Array2i>& scan, int dx, int dy) const {
+  int sum = 0;
+  for (const auto& c : scan) sum += level.at(c.x() + dx, c.y() + dy);
+  return static_cast<float>(sum) / (255.0f * static_cast<float>(scan.size()));
+}
+
+MatchResult FastMatcher::match(const Rigid2& initial, const PointCloud& points, const FastMatchOptions& options) const {
+  return search(initial, points, options.linear_window_m, options.angular_window_rad, options.min_score,
+                options.min_angular_step_rad);
+}
+
+MatchResult FastMatcher::match_full(const PointCloud& points, double min_score) const {
+  const Eigen::Vector2d center = origin_ + 0.5 * resolution_ * Eigen::Vector2d(width_, height_);
+  const double window = 0.5 * resolution_ * std::max(width_, height_);
+  return search(Rigid2{center.x(), center.y(), 0.0}, points, window, std::numbers::pi, min_score, 0.0);
+}
+
+MatchResult FastMatcher::search(const Rigid2& initial, const PointCloud& points, double linear_window_m,
+                                double angular_window_rad, double min_score, double min_step) const {
+  MatchResult result;
+  if (points.empty() || levels_.empty()) return result;
+  const double step = std::max(angular_step_for(points, resolution_), min_step);
+  const int n_angles = static_cast<int>(std::ceil(angular_window_rad / step));
+  const int n_linear = static_cast<int>(std::ceil(linear_window_m / resolution_));
+  const int top = static_cast<int>(levels_.size()) - 1;
+  const double inv = 1.0 / resolution_;
+
+  // Rotated scans in grid cells, for the initial translation.
+  std::vector<std::vector<Eigen::Array2i>> scans;
+  std::vector<double> angles;
+  const int last_angle = angular_window_rad >= std::numbers::pi ? n_angles - 1 : n_angles;  // no duplicate at +-pi
+  for (int a = -n_angles; a <= last_angle; ++a) {
+    const double theta = initial.theta + a * step;
+    const Rigid2 pose{initial.x, initial.y, theta};
+    std::vector<Eigen::Array2i> scan(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector2d w = pose * points[i].cast<double>();
+      scan[i] = {static_cast<int>(std::floor((w.x() - origin_.x()) * inv)),
+                 static_cast<int>(std::floor((w.y() - origin_.y()) * inv))};
+    }
+    scans.push_back(std::move(scan));
+    angles.push_back(theta);
+  }
+
+  // Lowest-resolution candidates: blocks of 2^top translations covering the window.
+  const int block = 1 << top;
+  std::vector<Candidate> candidates;
+  for (int a = 0; a < static_cast<int>(scans.size()); ++a) {
+    for (int dy = -n_linear; dy <= n_linear; dy += block) {
+      for (int dx = -n_linear; dx <= n_linear; dx += block) {
+        candidates.push_back({a, dx, dy, score(levels_[top], scans[a], dx, dy)});
+      }
+    }
+  }
+  auto by_score = [](const Candidate& l, const Candidate& r) {
+    if (l.score != r.score) return l.score > r.score;
+    if (l.angle != r.angle) return l.angle < r.angle;
+    return l.dx != r.dx ? l.dx < r.dx : l.dy < r.dy;
+  };
+  std::sort(candidates.begin(), candidates.end(), by_score);
+
+  const auto normalized_min = static_cast<float>((min_score - double{kMinProbability}) / double{kMaxProbability - kMinProbability});
+  Candidate best{0, 0, 0, normalized_min};
+  bool found = false;
+  std::function<void(const std::vector<Candidate>&, int)> expand = [&](const std::vector<Candidate>& list, int h) {
+    for (const Candidate& c : list) {
+      if (c.score <= best.score) break;  // sorted: nothing better below
+      if (h == 0) {
+        best = c;
+        found = true;
+        continue;
+      }
+      const int half = 1 << (h - 1);
+      std::vector<Candidate> children;
+      children.reserve(4);
+      for (int j = 0; j < 2; ++j) {
+        for (int i = 0; i < 2; ++i) {
+          const int dx = c.dx + i * half, dy = c.dy + j * half;
+          if (dx > n_linear || dy > n_linear) continue;
+          children.push_back({c.angle, dx, dy, score(levels_[h - 1], scans[c.angle], dx, dy)});
+        }
+      }
+      std::sort(children.begin(), children.end(), by_score);
+      expand(children, h - 1);
+    }
+  };
+  expand(candidates, top);
+  if (!found) return result;
+  result.ok = true;
+  result.score = kMinProbability + best.score * (kMaxProbability - kMinProbability);
+  result.pose = {initial.x + best.dx * resolution_, initial.y + best.dy * resolution_, normalize_angle(angles[best.angle])};
+  return result;
+}
+
+}  // namespace flydar::slam

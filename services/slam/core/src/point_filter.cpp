@@ -1,0 +1,51 @@
+#include "flydar/slam/point_filter.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <unordered_set>
+
+namespace flydar::slam {
+
+PointCloud voxel_filter(const PointCloud& points, float voxel_m) {
+  PointCloud out;
+  out.reserve(points.size());
+  std::unordered_set<std::uint64_t> seen;
+  seen.reserve(points.size() * 2);
+  const float inv = 1.0f / voxel_m;
+  for (const auto& p : points) {
+    const auto ix = static_cast<std::int32_t>(std::floor(p.x() * inv));
+    const auto iy = static_cast<std::int32_t>(std::floor(p.y() * inv));
+    const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(ix)) << 32) |
+                              static_cast<std::uint32_t>(iy);
+    if (seen.insert(key).second) out.push_back(p);
+  }
+  return out;
+}
+
+PointCloud adaptive_voxel_filter(const PointCloud& points, int min_points, float max_voxel_m) {
+  const auto wanted = static_cast<std::size_t>(min_points);
+  if (points.size() <= wanted) return points;
+  PointCloud result = voxel_filter(points, max_voxel_m);
+  if (result.size() >= wanted) return result;
+  // Bisect the voxel edge: `high` leaves too few points, `low` enough.
+  float low = max_voxel_m / 2.0f, high = max_voxel_m;
+  result = voxel_filter(points, low);
+  while (result.size() < wanted && low > 1e-3f) {
+    high = low;
+    low /= 2.0f;
+    result = voxel_filter(points, low);
+  }
+  for (int i = 0; i < 6 && high - low > 1e-3f * low; ++i) {
+    const float mid = 0.5f * (low + high);
+    PointCloud candidate = voxel_filter(points, mid);
+    if (candidate.size() >= wanted) {
+      low = mid;
+      result.swap(candidate);
+    } else {
+      high = mid;
+    }
+  }
+  return result;
+}
+
+}  // namespace flydar::slam

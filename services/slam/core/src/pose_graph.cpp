@@ -1,0 +1,175 @@
+#include "flydar/slam/pose_graph.hpp"
+
+#include <algorithm>
+
+#include "flydar/slam/refine_matcher.hpp"
+
+namespace flydar::slam {
+
+PoseGraph::PoseGraph(const SlamConfig& config) : config_(config) {}
+
+Rigid2 PoseGraph::global_from_local() const {
+  if (nodes_.empty()) return Rigid2::identity();
+  const GraphNode& last = nodes_.back();
+  return last.global_pose * last.local_pose.inverse();
+}
+
+int PoseGraph::submap_index(const Submap* submap) const {
+  for (int i = static_cast<int>(submaps_.size()) - 1; i >= 0; --i) {
+    if (submaps_[i].submap.get() == submap) return i;
+  }
+  return -1;
+}
+
+bool PoseGraph::sample(GraphSubmap& s) {
+  // Deterministic sampler: search whenever the searched fraction falls below the ratio.
+  ++s.search_pulses;
+  if (static_cast<double>(s.searches) < config_.loop_sampling_ratio * s.search_pulses) {
+    ++s.searches;
+    return true;
+  }
+  return false;
+}
+
+bool PoseGraph::search(int node_index, int submap_index_) {
+  GraphSubmap& gs = submaps_[submap_index_];
+  const GraphNode& node = nodes_[node_index];
+  if (!gs.submap->finished || !gs.submap->matcher) return false;
+  if ((gs.global_pose.inverse() * node.global_pose).norm() > config_.loop_max_distance_m) return false;
+  if (!sample(gs)) return false;
+  ++stats_.loop_searches;
+  const Rigid2 submap_local = gs.submap->local_pose();
+  const Rigid2 guess = submap_local * (gs.global_pose.inverse() * node.global_pose);  // T_grid_node
+  FastMatchOptions fo;
+  fo.linear_window_m = config_.loop_linear_window_m;
+  fo.angular_window_rad = config_.loop_angular_window_rad;
+  fo.min_score = config_.loop_min_score;
+  const MatchResult coarse = gs.submap->matcher->match(guess, node.loop_points, fo);
+  if (!coarse.ok) return false;
+  RefineOptions ro;
+  ro.occupied_weight = 20.0;
+  ro.translation_weight = 10.0;
+  ro.rotation_weight = 1.0;
+  ro.max_iterations = config_.refine_max_iterations;
+  const MatchResult fine = refine_match(gs.submap->grid, coarse.pose, coarse.pose, node.loop_points, ro);
+  RelativeConstraint c;
+  c.kind = RelativeConstraint::Kind::SubmapNode;
+  c.a = submap_index_;
+  c.b = node_index;
+  c.T_a_b = submap_local.inverse() * fine.pose;
+  c.translation_weight = config_.loop_translation_weight;
+  c.rotation_weight = config_.loop_rotation_weight;
+  c.huber_scale = config_.loop_huber_scale;
+  constraints_.push_back(c);
+  ++stats_.loop_closures;
+  loops_since_optimization_ = true;
+  return true;
+}
+
+int PoseGraph::add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optional<Rigid2>& odometry,
+                        bool* loop_closed) {
+  const Rigid2 global_from_local_now = global_from_local();
+  GraphNode node;
+  node.stamp_ns = stamp_ns;
+  node.local_pose = info.local_pose;
+  node.global_pose = global_from_local_now * info.local_pose;
+  node.odometry = odometry;
+  node.returns = std::move(info.returns);
+  node.misses = std::move(info.misses);
+  node.loop_points = std::move(info.loop_points);
+  const int index = static_cast<int>(nodes_.size());
+
+  // Consecutive-node constraints: local matching and odometry.
+  if (index > 0) {
+    const GraphNode& prev = nodes_.back();
+    RelativeConstraint c;
+    c.kind = RelativeConstraint::Kind::NodeNode;
+    c.a = index - 1;
+    c.b = index;
+    c.T_a_b = prev.local_pose.inverse() * node.local_pose;
+    c.translation_weight = config_.local_translation_weight;
+    c.rotation_weight = config_.local_rotation_weight;
+    constraints_.push_back(c);
+    if (prev.odometry && node.odometry) {
+      c.T_a_b = prev.odometry->inverse() * *node.odometry;
+      c.translation_weight = config_.odometry_translation_weight;
+      c.rotation_weight = config_.odometry_rotation_weight;
+      constraints_.push_back(c);
+    }
+  }
+  nodes_.push_back(std::move(node));
+
+  // The node in the submaps it went into (new submaps get their global pose now).
+  std::vector<int> own_submaps;
+  for (const auto& submap : info.submaps) {
+    int si = submap_index(submap.get());
+    if (si < 0) {
+      GraphSubmap gs;
+      gs.submap = submap;
+      gs.global_pose = global_from_local_now * submap->local_pose();
+      submaps_.push_back(std::move(gs));
+      si = static_cast<int>(submaps_.size()) - 1;
+    }
+    submaps_[si].nodes.push_back(index);
+    own_submaps.push_back(si);
+    RelativeConstraint c;
+    c.kind = RelativeConstraint::Kind::SubmapNode;
+    c.a = si;
+    c.b = index;
+    c.T_a_b = submap->local_pose().inverse() * nodes_[index].local_pose;
+    c.translation_weight = config_.intra_translation_weight;
+    c.rotation_weight = config_.intra_rotation_weight;
+    constraints_.push_back(c);
+  }
+
+  // Loop closure: this node against the finished submaps, a newly finished submap against old nodes.
+  bool closed = false;
+  for (int si = 0; si < static_cast<int>(submaps_.size()); ++si) {
+    if (std::find(own_submaps.begin(), own_submaps.end(), si) != own_submaps.end()) continue;
+    closed |= search(index, si);
+  }
+  if (info.finished) {
+    const int si = submap_index(info.finished.get());
+    if (si >= 0) {
+      const auto& own = submaps_[si].nodes;
+      for (int ni = 0; ni < index; ++ni) {
+        if (std::binary_search(own.begin(), own.end(), ni)) continue;
+        closed |= search(ni, si);
+      }
+    }
+  }
+  if (loop_closed) *loop_closed = closed;
+
+  ++nodes_since_optimization_;
+  if (config_.optimize_every_n_nodes > 0 && nodes_since_optimization_ >= config_.optimize_every_n_nodes &&
+      loops_since_optimization_) {
+    optimize();
+  }
+  return index;
+}
+
+void PoseGraph::optimize() {
+  std::vector<Rigid2> s(submaps_.size()), n(nodes_.size());
+  for (std::size_t i = 0; i < s.size(); ++i) s[i] = submaps_[i].global_pose;
+  for (std::size_t i = 0; i < n.size(); ++i) n[i] = nodes_[i].global_pose;
+  optimize_pose_graph(s, n, constraints_, config_.optimizer_max_iterations);
+  for (std::size_t i = 0; i < s.size(); ++i) submaps_[i].global_pose = s[i];
+  for (std::size_t i = 0; i < n.size(); ++i) nodes_[i].global_pose = n[i];
+  nodes_since_optimization_ = 0;
+  loops_since_optimization_ = false;
+  ++stats_.optimizations;
+}
+
+std::size_t PoseGraph::memory_bytes() const {
+  std::size_t bytes = constraints_.capacity() * sizeof(RelativeConstraint);
+  for (const auto& n : nodes_) {
+    bytes += sizeof(GraphNode) + (n.returns.capacity() + n.misses.capacity() + n.loop_points.capacity()) *
+                                     sizeof(Eigen::Vector2f);
+  }
+  for (const auto& s : submaps_) {
+    bytes += s.submap->grid.memory_bytes() + (s.submap->matcher ? s.submap->matcher->memory_bytes() : 0);
+  }
+  return bytes;
+}
+
+}  // namespace flydar::slam

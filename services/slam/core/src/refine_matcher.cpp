@@ -1,0 +1,128 @@
+#include "flydar/slam/refine_matcher.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <cmath>
+
+namespace flydar::slam {
+namespace {
+
+// Catmull-Rom weights and their derivatives at t in [0, 1) for samples at -1, 0, 1, 2.
+inline void cubic_weights(double t, double w[4], double dw[4]) {
+  const double t2 = t * t, t3 = t2 * t;
+  w[0] = 0.5 * (-t + 2 * t2 - t3);
+  w[1] = 0.5 * (2 - 5 * t2 + 3 * t3);
+  w[2] = 0.5 * (t + 4 * t2 - 3 * t3);
+  w[3] = 0.5 * (-t2 + t3);
+  dw[0] = 0.5 * (-1 + 4 * t - 3 * t2);
+  dw[1] = 0.5 * (-10 * t + 9 * t2);
+  dw[2] = 0.5 * (1 + 8 * t - 9 * t2);
+  dw[3] = 0.5 * (-2 * t + 3 * t2);
+}
+
+}  // namespace
+
+float interpolate_probability(const ProbabilityGrid& grid, double x, double y, double* dpdx, double* dpdy) {
+  const double inv = 1.0 / grid.resolution();
+  // Continuous coordinates with samples at integer positions (cell centres).
+  const double u = (x - grid.origin().x()) * inv - 0.5, v = (y - grid.origin().y()) * inv - 0.5;
+  const double fu = std::floor(u), fv = std::floor(v);
+  const int iu = static_cast<int>(fu), iv = static_cast<int>(fv);
+  double wu[4], dwu[4], wv[4], dwv[4];
+  cubic_weights(u - fu, wu, dwu);
+  cubic_weights(v - fv, wv, dwv);
+  const auto& table = value_to_probability_table();
+  double f = 0.0, fx = 0.0, fy = 0.0;
+  const bool inside = iu >= 1 && iv >= 1 && iu + 2 < grid.width() && iv + 2 < grid.height();
+  for (int j = 0; j < 4; ++j) {
+    double row = 0.0, drow = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const int cx = iu - 1 + i, cy = iv - 1 + j;
+      const double p = inside ? table[grid.values()[grid.index(cx, cy)]] : grid.probability(cx, cy);
+      row += wu[i] * p;
+      drow += dwu[i] * p;
+    }
+    f += wv[j] * row;
+    fx += wv[j] * drow;
+    fy += dwv[j] * row;
+  }
+  if (dpdx) *dpdx = fx * inv;
+  if (dpdy) *dpdy = fy * inv;
+  return static_cast<float>(f);
+}
+
+MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const Rigid2& start,
+                         const PointCloud& points, const RefineOptions& options) {
+  MatchResult result;
+  result.pose = start;
+  if (points.empty()) return result;
+  const double s = options.occupied_weight / std::sqrt(static_cast<double>(points.size()));
+  const double wt = options.translation_weight, wr = options.rotation_weight;
+
+  auto evaluate = [&](const Rigid2& pose, Eigen::Matrix3d* H, Eigen::Vector3d* g) {
+    const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+    double cost = 0.0;
+    if (H) {
+      H->setZero();
+      g->setZero();
+    }
+    for (const auto& p : points) {
+      const double px = p.x(), py = p.y();
+      const double wx = c * px - sn * py + pose.x, wy = sn * px + c * py + pose.y;
+      double gx = 0.0, gy = 0.0;
+      const double prob = interpolate_probability(grid, wx, wy, H ? &gx : nullptr, H ? &gy : nullptr);
+      const double r = s * (1.0 - prob);
+      cost += r * r;
+      if (H) {
+        // d(wx, wy)/dtheta = (-sn px - c py, c px - sn py)
+        const Eigen::Vector3d J(-s * gx, -s * gy, -s * (gx * (-sn * px - c * py) + gy * (c * px - sn * py)));
+        *H += J * J.transpose();
+        *g += J * r;
+      }
+    }
+    const Eigen::Vector3d prior_r(wt * (pose.x - prior.x), wt * (pose.y - prior.y),
+                                  wr * normalize_angle(pose.theta - prior.theta));
+    cost += prior_r.squaredNorm();
+    if (H) {
+      (*H)(0, 0) += wt * wt;
+      (*H)(1, 1) += wt * wt;
+      (*H)(2, 2) += wr * wr;
+      (*g)(0) += wt * prior_r(0);
+      (*g)(1) += wt * prior_r(1);
+      (*g)(2) += wr * prior_r(2);
+    }
+    return cost;
+  };
+
+  Eigen::Matrix3d H;
+  Eigen::Vector3d g;
+  double lambda = 1e-3;
+  double cost = evaluate(result.pose, &H, &g);
+  for (int it = 0; it < options.max_iterations; ++it) {
+    Eigen::Matrix3d A = H;
+    A.diagonal() *= (1.0 + lambda);
+    const Eigen::Vector3d delta = A.ldlt().solve(-g);
+    const Rigid2 candidate{result.pose.x + delta(0), result.pose.y + delta(1),
+                           normalize_angle(result.pose.theta + delta(2))};
+    const double new_cost = evaluate(candidate, nullptr, nullptr);
+    if (new_cost < cost) {
+      result.pose = candidate;
+      cost = evaluate(result.pose, &H, &g);
+      lambda = std::max(lambda * 0.3, 1e-7);
+      if (delta.head<2>().norm() < 1e-5 && std::abs(delta(2)) < 1e-6) break;
+    } else {
+      lambda *= 10.0;
+      if (lambda > 1e6) break;
+    }
+  }
+  double sum = 0.0;
+  for (const auto& p : points) {
+    const Eigen::Vector2d w = result.pose * p.cast<double>();
+    sum += static_cast<double>(interpolate_probability(grid, w.x(), w.y()));
+  }
+  result.score = sum / static_cast<double>(points.size());
+  result.ok = true;
+  return result;
+}
+
+}  // namespace flydar::slam

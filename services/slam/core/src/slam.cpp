@@ -1,0 +1,122 @@
+#include "flydar/slam/slam.hpp"
+
+#include <cmath>
+
+#include "flydar/common/time.hpp"
+#include "flydar/slam/scan_preparation.hpp"
+
+namespace flydar::slam {
+namespace {
+
+bool finite(const Rigid2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta); }
+
+}  // namespace
+
+Slam::Slam(const SlamConfig& config) : config_(config), tracker_(config), graph_(config) {}
+
+ScanResult Slam::reject(const std::string& reason) {
+  ++counters_.rejected[reason];
+  ScanResult r;
+  r.reject_reason = reason;
+  return r;
+}
+
+std::optional<Rigid2> Slam::checked_odometry(const Scan& scan) {
+  if (!config_.use_odometry || !scan.odometry) return std::nullopt;
+  if (!finite(*scan.odometry)) {
+    ++counters_.odometry_ignored;
+    last_odometry_.reset();
+    return std::nullopt;
+  }
+  if (last_odometry_) {
+    const double dt = std::max(ns_to_s(scan.stamp_ns - last_odometry_stamp_ns_), 0.05);
+    const Rigid2 d = last_odometry_->inverse() * *scan.odometry;
+    if (d.norm() > config_.max_speed_m_s * dt || std::abs(d.theta) > config_.max_turn_rate_rad_s * dt) {
+      ++counters_.odometry_ignored;  // a jump: restart odometry deltas from here
+      last_odometry_ = scan.odometry;
+      last_odometry_stamp_ns_ = scan.stamp_ns;
+      return std::nullopt;
+    }
+  }
+  last_odometry_ = scan.odometry;
+  last_odometry_stamp_ns_ = scan.stamp_ns;
+  return scan.odometry;
+}
+
+ScanResult Slam::add_scan(const Scan& scan) {
+  ++counters_.scans_in;
+  if (scan.ranges_m.empty()) return reject("empty");
+  if (scan.ranges_m.size() != scan.angles_rad.size()) return reject("malformed");
+  if (have_stamp_ && scan.stamp_ns <= last_stamp_ns_) return reject("time_not_increasing");
+
+  const PreparedScan prepared = prepare_scan(scan, config_);
+  if (prepared.non_finite) counters_.points_dropped["non_finite"] += prepared.non_finite;
+  if (prepared.too_near) counters_.points_dropped["too_near"] += prepared.too_near;
+  if (prepared.too_far) counters_.points_dropped["too_far"] += prepared.too_far;
+  if (static_cast<int>(prepared.data.returns.size()) < config_.scan_points_min) return reject("too_few_points");
+
+  if (have_stamp_ && ns_to_s(scan.stamp_ns - last_stamp_ns_) > 10.0) ++counters_.time_gaps;
+  const std::optional<Rigid2> odometry = checked_odometry(scan);
+  LocalResult local = tracker_.add(scan.stamp_ns, prepared.data, odometry);
+  if (!local.ok) return reject(local.reject_reason);
+  have_stamp_ = true;
+  last_stamp_ns_ = scan.stamp_ns;
+
+  ScanResult result;
+  result.accepted = true;
+  result.match_score = local.score;
+  if (local.node) {
+    result.node_added = true;
+    graph_.add_node(scan.stamp_ns, std::move(*local.node), odometry, &result.loop_closed);
+  }
+  const int node = static_cast<int>(graph_.nodes().size()) - 1;
+  const GraphNode& ref = graph_.nodes()[static_cast<std::size_t>(node)];
+  const Rigid2 T_node_scan = ref.local_pose.inverse() * local.local_pose;
+  entries_.push_back({scan.stamp_ns, node, T_node_scan});
+  result.pose = ref.global_pose * T_node_scan;
+  ++counters_.scans_accepted;
+  return result;
+}
+
+void Slam::finish() {
+  if (!graph_.nodes().empty()) graph_.optimize();
+}
+
+std::vector<TrajectoryPose> Slam::trajectory() const {
+  std::vector<TrajectoryPose> out;
+  out.reserve(entries_.size());
+  const auto& nodes = graph_.nodes();
+  for (const auto& e : entries_) {
+    out.push_back({e.stamp_ns, nodes[static_cast<std::size_t>(e.node)].global_pose * e.T_node_scan});
+  }
+  return out;
+}
+
+OccupancyMap Slam::map(double resolution_m) const {
+  const double res = resolution_m > 0.0 ? resolution_m : config_.resolution_m;
+  const auto& nodes = graph_.nodes();
+  Eigen::Vector2d center = nodes.empty() ? Eigen::Vector2d::Zero() : nodes.front().global_pose.translation();
+  ProbabilityGrid grid(res, center);
+  const RangeInserter inserter(static_cast<float>(config_.hit_probability),
+                               static_cast<float>(config_.miss_probability));
+  for (const auto& n : nodes) {
+    PointCloud returns, misses;
+    returns.reserve(n.returns.size());
+    for (const auto& p : n.returns) returns.push_back((n.global_pose * p.cast<double>()).cast<float>());
+    for (const auto& p : n.misses) misses.push_back((n.global_pose * p.cast<double>()).cast<float>());
+    inserter.insert(n.global_pose.translation().cast<float>(), returns, misses, grid);
+  }
+  return to_occupancy_map(grid);
+}
+
+SlamCounters Slam::counters() const {
+  SlamCounters c = counters_;
+  c.nodes = graph_.nodes().size();
+  c.submaps = graph_.submaps().size();
+  c.loop_searches = graph_.stats().loop_searches;
+  c.loop_closures = graph_.stats().loop_closures;
+  c.optimizations = graph_.stats().optimizations;
+  return c;
+}
+
+}  // namespace flydar::slam

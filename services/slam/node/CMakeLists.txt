@@ -1,0 +1,3 @@
+# Offline runner (shared with the benchmark) and the flydar-slam executable.
+flydar_add_library(flydar_slam_offline SOURCES offline.cpp INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}
+  PUBLIC_DEPS flydar_slam_core PRIVATE_DEPS flydar_carmen)

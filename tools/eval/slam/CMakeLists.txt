@@ -1,0 +1,2 @@
+# flydar-eval-slam: relation metric (Kümmerle et al. 2009), ATE, map and trajectory pictures.
+flydar_add_library(flydar_slam_eval SOURCES src/metrics.cpp PUBLIC_DEPS flydar_slam_core)
