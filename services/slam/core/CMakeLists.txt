@@ -7,3 +7,8 @@ flydar_add_library(flydar_slam_core
     src/slam.cpp src/config.cpp src/tum.cpp src/map_io.cpp
   PUBLIC_DEPS flydar_common Eigen3::Eigen
   PRIVATE_DEPS Ceres::ceres PNG::PNG)
+
+flydar_add_gtest(slam-core
+  SOURCES src/grid_test.cpp src/matcher_test.cpp src/pose_graph_optimizer_test.cpp src/slam_test.cpp
+  DEPS flydar_slam_core)
+flydar_add_gtest(slam-dbg SOURCES src/dbg_test.cpp DEPS flydar_slam_core)

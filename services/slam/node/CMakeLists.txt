@@ -1,3 +1,4 @@
 # Offline runner (shared with the benchmark) and the flydar-slam executable.
 flydar_add_library(flydar_slam_offline SOURCES offline.cpp INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}
   PUBLIC_DEPS flydar_slam_core PRIVATE_DEPS flydar_carmen)
+flydar_add_executable(slam SOURCES main.cpp live_stub.cpp DEPS flydar_slam_offline flydar_common)

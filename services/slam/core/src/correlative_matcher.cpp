@@ -25,6 +25,15 @@ MatchResult correlative_match(const ProbabilityGrid& grid, const Rigid2& predict
   const int w = grid.width(), h = grid.height();
   const double inv_n = 1.0 / static_cast<double>(points.size());
   std::vector<Eigen::Array2i> discrete(points.size());
+  // Translation penalties, per offset.
+  const int side = 2 * n_linear + 1;
+  std::vector<double> linear_penalty(static_cast<std::size_t>(side) * side);
+  for (int dy = -n_linear; dy <= n_linear; ++dy) {
+    for (int dx = -n_linear; dx <= n_linear; ++dx) {
+      linear_penalty[static_cast<std::size_t>(dy + n_linear) * side + (dx + n_linear)] =
+          options.translation_cost * res * std::hypot(dx, dy);
+    }
+  }
   best.score = -1.0;
   double best_weighted = -1.0;
   for (int a = -n_angles; a <= n_angles; ++a) {
@@ -42,7 +51,8 @@ MatchResult correlative_match(const ProbabilityGrid& grid, const Rigid2& predict
                                                       : kMinProbability;
         }
         const double score = static_cast<double>(sum) * inv_n;
-        const double penalty = options.translation_cost * res * std::hypot(dx, dy) +
+        if (score <= best_weighted) continue;  // the penalty only lowers it
+        const double penalty = linear_penalty[static_cast<std::size_t>(dy + n_linear) * side + (dx + n_linear)] +
                                options.rotation_cost * std::abs(dtheta);
         const double weighted = score * std::exp(-penalty * penalty);
         if (weighted > best_weighted) {

@@ -27,13 +27,21 @@ LocalTracker::LocalTracker(const SlamConfig& config)
 Rigid2 LocalTracker::predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const {
   if (!have_pose_) return Rigid2::identity();
   if (odometry && last_odometry_) return last_pose_ * (last_odometry_->inverse() * *odometry);
-  if (!have_prev_) return last_pose_;
-  // Constant velocity over short gaps; hold the pose over long ones.
-  const double dt_prev = ns_to_s(last_stamp_ns_ - prev_stamp_ns_), dt = ns_to_s(stamp_ns - last_stamp_ns_);
-  if (dt_prev <= 1e-4 || dt > 0.5 || dt_prev > 0.5) return last_pose_;
-  const Rigid2 delta = prev_pose_.inverse() * last_pose_;
-  const double k = dt / dt_prev;
-  return last_pose_ * Rigid2{delta.x * k, delta.y * k, delta.theta * k};
+  // Constant velocity, measured over at least kBaseline s of recent poses (scan stamps can come in
+  // bursts a millisecond apart); no extrapolation over long gaps.
+  constexpr double kBaseline = 0.2, kMaxHistory = 1.0, kMaxExtrapolation = 0.5;
+  if (!config_.constant_velocity) return last_pose_;
+  const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
+  for (auto it = history_.rbegin(); it != history_.rend(); ++it) {
+    const double base = ns_to_s(last_stamp_ns_ - it->first);
+    if (base > kMaxHistory) break;
+    if (base >= kBaseline) {
+      const Rigid2 delta = it->second.inverse() * last_pose_;
+      const double k = std::min(dt, kMaxExtrapolation) / base;
+      return last_pose_ * Rigid2{delta.x * k, delta.y * k, delta.theta * k};
+    }
+  }
+  return last_pose_;
 }
 
 bool LocalTracker::motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const {
@@ -55,8 +63,12 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
     const PointCloud points = adaptive_voxel_filter(data.returns, config_.match_points_min,
                                                     static_cast<float>(config_.match_voxel_max_m));
     CorrelativeOptions co;
-    co.linear_window_m = config_.correlative_linear_window_m;
-    co.angular_window_rad = config_.correlative_angular_window_rad;
+    const double dt = have_pose_ ? ns_to_s(stamp_ns - last_stamp_ns_) : 1.0;
+    co.linear_window_m = std::min(config_.correlative_linear_window_m + config_.correlative_linear_rate_m_s * dt,
+                                  config_.correlative_linear_window_max_m);
+    co.angular_window_rad =
+        std::min(config_.correlative_angular_window_rad + config_.correlative_angular_rate_rad_s * dt,
+                 config_.correlative_angular_window_max_rad);
     co.min_angular_step_rad = config_.correlative_min_angular_step_rad;
     co.translation_cost = config_.correlative_translation_cost;
     co.rotation_cost = config_.correlative_rotation_cost;
@@ -69,15 +81,17 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
     ro.translation_weight = config_.refine_translation_weight;
     ro.rotation_weight = config_.refine_rotation_weight;
     ro.max_iterations = config_.refine_max_iterations;
-    const MatchResult refined = refine_match(target->grid, start, start, points, ro);
+    // Start from the correlative result; weak prior: predicted translation, correlative angle.
+    const Rigid2 prior{prediction.x, prediction.y, start.theta};
+    const MatchResult refined = refine_match(target->grid, prior, start, points, ro);
     pose = refined.pose;
     result.score = refined.score;
     if (have_pose_) {
       // A match implying an impossible speed is a wrong match: reject the scan.
-      const double dt = std::max(ns_to_s(stamp_ns - last_stamp_ns_), 0.05);
+      const double dt_jump = std::max(ns_to_s(stamp_ns - last_stamp_ns_), 0.05);
       const Rigid2 jump = prediction.inverse() * pose;
-      if (jump.norm() > config_.max_speed_m_s * dt + config_.correlative_linear_window_m + 0.5 ||
-          std::abs(jump.theta) > config_.max_turn_rate_rad_s * dt + config_.correlative_angular_window_rad) {
+      if (jump.norm() > config_.max_speed_m_s * dt_jump + co.linear_window_m + 0.5 ||
+          std::abs(jump.theta) > config_.max_turn_rate_rad_s * dt_jump + co.angular_window_rad) {
         result.reject_reason = "huge_jump";
         return result;
       }
@@ -86,11 +100,8 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   result.ok = true;
   result.local_pose = pose;
 
-  if (have_pose_) {
-    prev_stamp_ns_ = last_stamp_ns_;
-    prev_pose_ = last_pose_;
-    have_prev_ = true;
-  }
+  history_.emplace_back(stamp_ns, pose);
+  while (history_.size() > 2 && ns_to_s(stamp_ns - history_.front().first) > 1.0) history_.pop_front();
   last_stamp_ns_ = stamp_ns;
   last_pose_ = pose;
   last_odometry_ = odometry;

@@ -44,6 +44,7 @@ bool PoseGraph::search(int node_index, int submap_index_) {
   fo.linear_window_m = config_.loop_linear_window_m;
   fo.angular_window_rad = config_.loop_angular_window_rad;
   fo.min_score = config_.loop_min_score;
+  fo.min_angular_step_rad = config_.loop_min_angular_step_rad;
   const MatchResult coarse = gs.submap->matcher->match(guess, node.loop_points, fo);
   if (!coarse.ok) return false;
   RefineOptions ro;

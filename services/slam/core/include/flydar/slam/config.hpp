@@ -29,14 +29,21 @@ struct SlamConfig {
   double motion_max_time_s = 5.0;     // motion filter: a scan becomes a node after this long,
   double motion_max_distance_m = 0.2; // or this much motion,
   double motion_max_angle_rad = 0.0174533;  // or this much rotation
+  // The local search window grows with the time since the previous scan:
+  //   window = min(base + rate * dt, max), for translation and rotation.
+  bool constant_velocity = false;      // predict with the recent velocity (else: the last pose)
   double correlative_linear_window_m = 0.1;
-  double correlative_angular_window_rad = 0.35;
-  double correlative_min_angular_step_rad = 0.0;
-  double correlative_translation_cost = 0.1;
-  double correlative_rotation_cost = 0.1;
+  double correlative_linear_rate_m_s = 0.5;
+  double correlative_linear_window_max_m = 0.3;
+  double correlative_angular_window_rad = 0.1;         // 5.7 deg
+  double correlative_angular_rate_rad_s = 0.8;
+  double correlative_angular_window_max_rad = 0.35;     // 20 deg
+  double correlative_min_angular_step_rad = 0.0044;  // 0.25 deg: the refinement does the rest
+  double correlative_translation_cost = 0.5;  // score *= exp(-(cost_t * |dt| + cost_r * |dtheta|)^2)
+  double correlative_rotation_cost = 0.5;
   double refine_occupied_weight = 1.0;
-  double refine_translation_weight = 10.0;
-  double refine_rotation_weight = 40.0;
+  double refine_translation_weight = 1.0;   // pull towards the predicted translation
+  double refine_rotation_weight = 1.0;      // pull towards the correlative angle
   int refine_max_iterations = 20;
   double max_speed_m_s = 10.0;        // a match implying more is a "huge jump": rejected and counted
   double max_turn_rate_rad_s = 20.0;
@@ -44,23 +51,24 @@ struct SlamConfig {
   // ---- loop closure
   int branch_depth = 7;
   double loop_max_distance_m = 15.0;  // submaps farther than this from a node are not searched
-  double loop_linear_window_m = 7.0;
-  double loop_angular_window_rad = 0.52;
+  double loop_linear_window_m = 5.0;
+  double loop_min_angular_step_rad = 0.0035;  // floor on the branch-and-bound angular step
+  double loop_angular_window_rad = 0.35;
   double loop_min_score = 0.55;
-  double loop_sampling_ratio = 0.3;   // fraction of (node, submap) pairs searched
-  double loop_translation_weight = 1.1e4;
-  double loop_rotation_weight = 1e5;
-  double loop_huber_scale = 10.0;
+  double loop_sampling_ratio = 0.1;   // fraction of (node, submap) pairs searched
+  double loop_translation_weight = 50.0;
+  double loop_rotation_weight = 200.0;
+  double loop_huber_scale = 1.5;
 
   // ---- pose graph
   int optimize_every_n_nodes = 90;
   int optimizer_max_iterations = 50;
-  double intra_translation_weight = 5e2;   // node in the submaps it was inserted into
-  double intra_rotation_weight = 1.6e3;
-  double local_translation_weight = 1e5;   // consecutive nodes, from local matching
-  double local_rotation_weight = 1e5;
-  double odometry_translation_weight = 1e5;  // consecutive nodes, from odometry (when used)
-  double odometry_rotation_weight = 1e5;
+  double intra_translation_weight = 50.0;   // node in the submaps it was inserted into
+  double intra_rotation_weight = 200.0;
+  double local_translation_weight = 333.0;   // consecutive nodes, from local matching
+  double local_rotation_weight = 1000.0;
+  double odometry_translation_weight = 50.0;  // consecutive nodes, from odometry (when used)
+  double odometry_rotation_weight = 100.0;
 
   // ---- input
   bool use_odometry = false;          // use the scans' odometry (prediction and graph constraints)

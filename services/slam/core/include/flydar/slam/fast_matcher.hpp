@@ -39,10 +39,9 @@ class FastMatcher {
     int width = 0, height = 0;
     std::vector<std::uint8_t> cells;
     int at(int x, int y) const {
-      x += offset;
-      y += offset;
-      if (x < 0 || y < 0 || x >= width || y >= height) return 0;
-      return cells[static_cast<std::size_t>(y) * width + x];
+      const auto ux = static_cast<unsigned>(x + offset), uy = static_cast<unsigned>(y + offset);
+      if (ux >= static_cast<unsigned>(width) || uy >= static_cast<unsigned>(height)) return 0;
+      return cells[static_cast<std::size_t>(uy) * static_cast<unsigned>(width) + ux];
     }
   };
   struct Candidate {

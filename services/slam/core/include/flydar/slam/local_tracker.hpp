@@ -4,6 +4,7 @@
 // search, then continuous refinement), and, when the motion filter lets it through, inserts it into
 // the active submaps and hands it on as a node of the pose graph. Poses are in the local frame,
 // which drifts; the pose graph corrects it.
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -46,9 +47,7 @@ class LocalTracker {
   std::int64_t last_stamp_ns_ = 0;
   Rigid2 last_pose_;
   std::optional<Rigid2> last_odometry_;
-  std::int64_t prev_stamp_ns_ = 0;  // the scan before the last (for constant velocity)
-  Rigid2 prev_pose_;
-  bool have_prev_ = false;
+  std::deque<std::pair<std::int64_t, Rigid2>> history_;  // recent poses (for constant velocity)
   bool have_node_ = false;
   std::int64_t node_stamp_ns_ = 0;
   Rigid2 node_pose_;

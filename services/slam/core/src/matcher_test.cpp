@@ -1,0 +1,139 @@
+// Scan matching: the local matcher recovers a known offset; branch and bound finds a planted loop
+// and agrees with exhaustive search.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "flydar/slam/correlative_matcher.hpp"
+#include "flydar/slam/fast_matcher.hpp"
+#include "flydar/slam/point_filter.hpp"
+#include "flydar/slam/range_inserter.hpp"
+#include "flydar/slam/refine_matcher.hpp"
+#include "test_world.hpp"
+
+namespace flydar::slam {
+namespace {
+
+ProbabilityGrid map_from(const std::vector<test::Segment>& world, const std::vector<Rigid2>& poses) {
+  ProbabilityGrid grid(0.05, {0.0, 0.0});
+  const RangeInserter inserter(0.55f, 0.49f);
+  std::mt19937 rng(1);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const Scan s = test::make_scan(world, poses[i], 0, {}, rng);
+    PointCloud local;
+    for (const auto& p : test::points_of(s)) local.push_back((poses[i] * p.cast<double>()).cast<float>());
+    for (int k = 0; k < 3; ++k) inserter.insert(poses[i].translation().cast<float>(), local, {}, grid);
+  }
+  return grid;
+}
+
+TEST(ScanMatcher, RecoversAKnownOffset) {
+  const auto world = test::make_room();
+  const ProbabilityGrid grid = map_from(world, {{0.0, 0.0, 0.0}, {-4.0, 0.0, 0.3}, {5.0, -1.0, -0.2}});
+  std::mt19937 rng(7);
+  test::ScanOptions o;
+  o.noise_m = 0.01;
+  const Rigid2 truth{0.63, 0.41, 0.12};
+  const Scan s = test::make_scan(world, truth, 0, o, rng);
+  const PointCloud points = adaptive_voxel_filter(test::points_of(s), 200, 0.5f);
+  const Rigid2 prediction{0.55, 0.48, 0.0};  // 8 cm and 7 degrees off
+  const MatchResult coarse = correlative_match(grid, prediction, points, CorrelativeOptions{});
+  ASSERT_TRUE(coarse.ok);
+  EXPECT_NEAR(coarse.pose.x, truth.x, 0.05);
+  EXPECT_NEAR(coarse.pose.y, truth.y, 0.05);
+  EXPECT_NEAR(coarse.pose.theta, truth.theta, 0.01);
+  const MatchResult fine = refine_match(grid, coarse.pose, coarse.pose, points, RefineOptions{});
+  EXPECT_NEAR(fine.pose.x, truth.x, 0.01);
+  EXPECT_NEAR(fine.pose.y, truth.y, 0.01);
+  EXPECT_NEAR(fine.pose.theta, truth.theta, 0.003);
+  EXPECT_GT(fine.score, 0.5);
+}
+
+TEST(ScanMatcher, RefinementIsNotPinnedToTheGrid) {
+  const auto world = test::make_room();
+  const ProbabilityGrid grid = map_from(world, {{0.0, 0.0, 0.0}, {2.0, 1.0, 1.0}});
+  std::mt19937 rng(3);
+  const Rigid2 truth{1.013, 0.527, 0.031};  // between cell centres
+  const PointCloud points = test::points_of(test::make_scan(world, truth, 0, {}, rng));
+  RefineOptions ro;
+  ro.translation_weight = 1.0;
+  ro.rotation_weight = 1.0;
+  const Rigid2 start{1.0, 0.5, 0.0};
+  const MatchResult fine = refine_match(grid, start, start, points, ro);
+  EXPECT_NEAR(fine.pose.x, truth.x, 0.008);
+  EXPECT_NEAR(fine.pose.y, truth.y, 0.008);
+  EXPECT_NEAR(fine.pose.theta, truth.theta, 0.003);
+}
+
+TEST(InterpolateProbability, MatchesFiniteDifferences) {
+  const auto world = test::make_room();
+  const ProbabilityGrid grid = map_from(world, {{0.0, 0.0, 0.0}});
+  for (const auto& q : {Eigen::Vector2d(7.93, 0.31), Eigen::Vector2d(-1.97, -2.2), Eigen::Vector2d(3.02, 2.5)}) {
+    double gx = 0.0, gy = 0.0;
+    interpolate_probability(grid, q.x(), q.y(), &gx, &gy);
+    const double h = 1e-4;
+    const double nx = (static_cast<double>(interpolate_probability(grid, q.x() + h, q.y())) -
+                       static_cast<double>(interpolate_probability(grid, q.x() - h, q.y()))) / (2 * h);
+    const double ny = (static_cast<double>(interpolate_probability(grid, q.x(), q.y() + h)) -
+                       static_cast<double>(interpolate_probability(grid, q.x(), q.y() - h))) / (2 * h);
+    EXPECT_NEAR(gx, nx, 1e-2 + 1e-3 * std::abs(nx));
+    EXPECT_NEAR(gy, ny, 1e-2 + 1e-3 * std::abs(ny));
+  }
+}
+
+TEST(FastMatcher, FindsAPlantedLoop) {
+  const auto world = test::make_room();
+  // The submap was built around the origin; the robot comes back 2.6 m and 25 degrees away from
+  // where drift says it is.
+  ProbabilityGrid grid = map_from(world, {{-5.0, 0.0, 0.0}, {-4.0, 2.0, 0.5}, {-6.5, -2.0, 1.5}});
+  grid.crop_to_known();
+  const FastMatcher matcher(grid, 7);
+  std::mt19937 rng(11);
+  test::ScanOptions o;
+  o.noise_m = 0.01;
+  const Rigid2 truth{-4.6, 1.2, 0.8};
+  const PointCloud points = adaptive_voxel_filter(test::points_of(test::make_scan(world, truth, 0, o, rng)), 100, 0.9f);
+  const Rigid2 drifted{-2.5, 2.8, 0.8 - 0.44};
+  FastMatchOptions fo;
+  fo.linear_window_m = 4.0;
+  fo.angular_window_rad = 0.52;
+  fo.min_score = 0.55;
+  const MatchResult m = matcher.match(drifted, points, fo);
+  ASSERT_TRUE(m.ok);
+  EXPECT_NEAR(m.pose.x, truth.x, 0.06);
+  EXPECT_NEAR(m.pose.y, truth.y, 0.06);
+  EXPECT_NEAR(m.pose.theta, truth.theta, 0.02);
+  EXPECT_GT(m.score, 0.55);
+
+  // Branch and bound returns the exhaustive optimum (same window, same discretisation).
+  CorrelativeOptions co;
+  co.linear_window_m = 0.3;
+  co.angular_window_rad = 0.05;
+  co.translation_cost = 0.0;
+  co.rotation_cost = 0.0;
+  const MatchResult exhaustive = correlative_match(grid, m.pose, points, co);
+  EXPECT_NEAR(exhaustive.score, m.score, 2e-3);
+
+  // Nothing there: a scan from another world does not close a loop.
+  std::vector<test::Segment> elsewhere = {{{-30, -1}, {30, -1}}, {{-30, 1.5}, {30, 1.5}}};
+  const PointCloud corridor = test::points_of(test::make_scan(elsewhere, {0, 0, 0}, 0, {}, rng));
+  EXPECT_FALSE(matcher.match(drifted, adaptive_voxel_filter(corridor, 100, 0.9f), fo).ok);
+}
+
+TEST(FastMatcher, FullSearchFindsThePoseWithoutAGuess) {
+  const auto world = test::make_room();
+  ProbabilityGrid grid = map_from(world, {{-5.0, 0.0, 0.0}, {-4.0, 2.0, 0.5}});
+  grid.crop_to_known();
+  const FastMatcher matcher(grid, 7);
+  std::mt19937 rng(5);
+  const Rigid2 truth{-4.5, 0.7, -2.0};
+  const PointCloud points = adaptive_voxel_filter(test::points_of(test::make_scan(world, truth, 0, {}, rng)), 100, 0.9f);
+  const MatchResult m = matcher.match_full(points, 0.6);
+  ASSERT_TRUE(m.ok);
+  EXPECT_NEAR(m.pose.x, truth.x, 0.06);
+  EXPECT_NEAR(m.pose.y, truth.y, 0.06);
+  EXPECT_NEAR(normalize_angle(m.pose.theta - truth.theta), 0.0, 0.02);
+}
+
+}  // namespace
+}  // namespace flydar::slam

@@ -1,0 +1,163 @@
+// End to end on a simulated room (ray-cast scans, Flydar-like non-uniform angles, noise), bad input
+// rejection with counters, and the shipped configuration.
+#include "flydar/slam/slam.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "test_world.hpp"
+
+namespace flydar::slam {
+namespace {
+
+// Two laps around the inner wall of the room, then a crossing: loops to close.
+std::vector<Rigid2> survey_path(double step_m) {
+  const std::vector<Eigen::Vector2d> waypoints = {{-5, -3}, {0, -3.5}, {6, -1}, {6, 3.5}, {0, 3.5},
+                                                  {-5, 3.5}, {-6.5, 0}, {-5, -3}};
+  std::vector<Rigid2> path;
+  for (int lap = 0; lap < 2; ++lap) {
+    for (std::size_t i = 0; i + 1 < waypoints.size(); ++i) {
+      const Eigen::Vector2d a = waypoints[i], b = waypoints[i + 1];
+      const int n = static_cast<int>(std::ceil((b - a).norm() / step_m));
+      const double heading = std::atan2(b.y() - a.y(), b.x() - a.x());
+      for (int k = 0; k < n; ++k) {
+        const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / n);
+        path.push_back({p.x(), p.y(), normalize_angle(heading + 0.3 * std::sin(0.7 * static_cast<double>(path.size())))});
+      }
+    }
+  }
+  return path;
+}
+
+TEST(Slam, MapsASimulatedRoomWithNonUniformScans) {
+  const auto world = test::make_room();
+  const auto path = survey_path(0.05);
+  std::mt19937 rng(42);
+  test::ScanOptions o;
+  o.beams = 720;
+  o.non_uniform = true;
+  o.noise_m = 0.01;
+  SlamConfig config;
+  config.scans_per_submap = 40;
+  config.optimize_every_n_nodes = 40;
+  Slam slam(config);
+  std::int64_t t = 1'000'000'000;
+  // The first pose defines the map frame: express truth relative to it.
+  const Rigid2 origin = path.front();
+  std::vector<Rigid2> truth;
+  for (const auto& pose : path) {
+    const Scan s = test::make_scan(world, pose, t, o, rng);
+    t += 172'000'000;  // 5.8 Hz
+    const ScanResult r = slam.add_scan(s);
+    ASSERT_TRUE(r.accepted) << r.reject_reason;
+    truth.push_back(origin.inverse() * pose);
+  }
+  slam.finish();
+  const auto trajectory = slam.trajectory();
+  ASSERT_EQ(trajectory.size(), path.size());
+  double ss = 0.0, worst = 0.0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const double e = (trajectory[i].pose.translation() - truth[i].translation()).norm();
+    ss += e * e;
+    worst = std::max(worst, e);
+  }
+  const double rms = std::sqrt(ss / static_cast<double>(truth.size()));
+  EXPECT_LT(rms, 0.05);
+  EXPECT_LT(worst, 0.15);
+  const auto c = slam.counters();
+  EXPECT_GT(c.loop_closures, 0u);
+  EXPECT_GT(c.submaps, 2u);
+  const OccupancyMap map = slam.map();
+  EXPECT_GT(map.width, 300);  // 16 m at 5 cm
+  EXPECT_LT(map.width, 400);
+}
+
+Scan simple_scan(std::int64_t stamp_ns) {
+  static const auto world = test::make_room();
+  std::mt19937 rng(1);
+  return test::make_scan(world, {0.0, 0.0, 0.0}, stamp_ns, {}, rng);
+}
+
+TEST(Slam, RejectsBadInputWithCounters) {
+  Slam slam;
+  EXPECT_TRUE(slam.add_scan(simple_scan(1'000'000'000)).accepted);
+
+  Scan empty;
+  empty.stamp_ns = 2'000'000'000;
+  EXPECT_EQ(slam.add_scan(empty).reject_reason, "empty");
+
+  Scan malformed = simple_scan(2'100'000'000);
+  malformed.angles_rad.pop_back();
+  EXPECT_EQ(slam.add_scan(malformed).reject_reason, "malformed");
+
+  EXPECT_EQ(slam.add_scan(simple_scan(500'000'000)).reject_reason, "time_not_increasing");
+  EXPECT_EQ(slam.add_scan(simple_scan(1'000'000'000)).reject_reason, "time_not_increasing");
+
+  Scan all_nan = simple_scan(2'200'000'000);
+  for (auto& r : all_nan.ranges_m) r = std::nanf("");
+  EXPECT_EQ(slam.add_scan(all_nan).reject_reason, "too_few_points");
+
+  Scan some_nan = simple_scan(2'300'000'000);
+  for (std::size_t i = 0; i < some_nan.ranges_m.size(); i += 3) some_nan.ranges_m[i] = std::nanf("");
+  some_nan.angles_rad[1] = std::numeric_limits<float>::infinity();
+  EXPECT_TRUE(slam.add_scan(some_nan).accepted);
+
+  Scan no_return = simple_scan(2'400'000'000);
+  for (auto& r : no_return.ranges_m) r = no_return.range_max_m;
+  EXPECT_EQ(slam.add_scan(no_return).reject_reason, "too_few_points");
+
+  const auto c = slam.counters();
+  EXPECT_EQ(c.scans_in, 8u);
+  EXPECT_EQ(c.scans_accepted, 2u);
+  EXPECT_EQ(c.rejected.at("empty"), 1u);
+  EXPECT_EQ(c.rejected.at("malformed"), 1u);
+  EXPECT_EQ(c.rejected.at("time_not_increasing"), 2u);
+  EXPECT_EQ(c.rejected.at("too_few_points"), 2u);
+  EXPECT_EQ(c.points_dropped.at("non_finite"), 360u + 120u + 1u);
+  EXPECT_EQ(slam.trajectory().size(), 2u);
+}
+
+TEST(Slam, IgnoresJumpingOdometry) {
+  SlamConfig config;
+  config.use_odometry = true;
+  Slam slam(config);
+  Scan a = simple_scan(1'000'000'000);
+  a.odometry = Rigid2{0.0, 0.0, 0.0};
+  ASSERT_TRUE(slam.add_scan(a).accepted);
+  Scan b = simple_scan(1'100'000'000);
+  b.odometry = Rigid2{500.0, 0.0, 0.0};  // 5 km/s
+  const ScanResult rb = slam.add_scan(b);
+  ASSERT_TRUE(rb.accepted);
+  EXPECT_NEAR(rb.pose.x, 0.0, 0.02);  // the scan matched where it was, odometry ignored
+  Scan c = simple_scan(1'200'000'000);
+  c.odometry = Rigid2{std::nan(""), 0.0, 0.0};
+  EXPECT_TRUE(slam.add_scan(c).accepted);
+  EXPECT_EQ(slam.counters().odometry_ignored, 2u);
+}
+
+TEST(Slam, TrajectoryHasOnePosePerAcceptedScanWithItsStamp) {
+  Slam slam;
+  for (int i = 0; i < 5; ++i) slam.add_scan(simple_scan(1'000'000'000 + i * 100'000'000LL));
+  const auto t = slam.trajectory();
+  ASSERT_EQ(t.size(), 5u);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(t[static_cast<std::size_t>(i)].stamp_ns, 1'000'000'000 + i * 100'000'000LL);
+}
+
+TEST(SlamConfig, ShippedFileLoadsAndUnknownKeysAreRejected) {
+  const std::string shipped = std::string(FLYDAR_SOURCE_DIR) + "/services/slam/config/slam.yaml";
+  const SlamConfig c = load_slam_config_file(shipped);
+  EXPECT_DOUBLE_EQ(c.resolution_m, SlamConfig{}.resolution_m);
+  EXPECT_FALSE(c.use_odometry);
+  ConfigMap bad = ConfigMap::from_string("resolution_m: 0.05\nresolutoin_m: 0.1\n", "bad.yaml");
+  SlamConfig out;
+  load_slam_config(bad, out);
+  EXPECT_THROW(bad.finish(), ConfigError);
+  ConfigMap wrong = ConfigMap::from_string("scans_per_submap: many\n", "wrong.yaml");
+  EXPECT_THROW(load_slam_config(wrong, out), ConfigError);
+  EXPECT_THROW(load_slam_config_file("/nonexistent/slam.yaml"), ConfigError);
+}
+
+}  // namespace
+}  // namespace flydar::slam

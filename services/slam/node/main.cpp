@@ -1,0 +1,84 @@
+// flydar-slam: 2D graph SLAM.
+//
+//   flydar-slam --input FILE --trajectory-out traj.tum [--map-out PREFIX] [--odometry] [--config FILE]
+//     offline: FILE is a CARMEN log (.clf, .clf.gz); writes one TUM pose per accepted scan (stamped
+//     with the scan's own time), PREFIX.pgm + PREFIX.yaml (ROS map_server) and PREFIX.png.
+//   flydar-slam [--config FILE]
+//     live: consumes flydar/scan, publishes flydar/pose per scan and flydar/map about once a
+//     second (needs the DDS implementation of common/dds).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <string>
+
+#include "flydar/common/cli.hpp"
+#include "flydar/common/config.hpp"
+#include "flydar/common/log.hpp"
+#include "flydar/common/progress.hpp"
+#include "flydar/slam/config.hpp"
+#include "flydar/slam/map_io.hpp"
+#include "live.hpp"
+#include "offline.hpp"
+
+using namespace flydar;
+
+int main(int argc, char** argv) {
+  return cli::guarded_main("flydar-slam", [&] {
+    slam::SlamConfig config;
+    if (auto path = cli::find_config_path(argc, argv)) config = slam::load_slam_config_file(*path);
+    CLI::App app{"flydar-slam: 2D graph SLAM (scan-to-submap matching, loop closure, pose graph)"};
+    cli::CommonOptions common;
+    cli::add_common(app, common);
+    std::string input, trajectory_out, map_out;
+    bool quiet = false;
+    app.add_option("--input", input, "recorded log to process offline (CARMEN .clf / .clf.gz)");
+    app.add_option("--trajectory-out", trajectory_out, "TUM trajectory to write (offline)");
+    app.add_option("--map-out", map_out, "map prefix: PREFIX.pgm, PREFIX.yaml, PREFIX.png");
+    app.add_flag("--odometry", config.use_odometry, "use the log's odometry");
+    app.add_option("--resolution", config.resolution_m, "submap resolution, m")->capture_default_str();
+    app.add_flag("--quiet", quiet, "no progress bar");
+    if (auto rc = cli::parse(app, argc, argv)) return *rc;
+    log::init("slam", common.log_level);
+
+    if (input.empty()) {
+      if (!trajectory_out.empty()) throw cli::UsageError("--trajectory-out needs --input");
+      return slam::run_live(config, common);
+    }
+    if (trajectory_out.empty() && map_out.empty()) throw cli::UsageError("--input needs --trajectory-out and/or --map-out");
+
+    slam::Slam core(config);
+    Progress progress("slam", 1000, quiet);
+    slam::OfflineResult result;
+    try {
+      result = slam::run_offline(input, core, [&](double fraction, std::size_t scans) {
+        progress.update(static_cast<std::uint64_t>(fraction * 1000.0), std::to_string(scans) + " scans");
+      });
+    } catch (const std::runtime_error& e) {
+      throw cli::UsageError(e.what());
+    }
+    progress.finish(std::to_string(result.scans_read) + " scans");
+    const auto c = result.counters;
+    spdlog::info("{} scans read, {} accepted, {} nodes, {} submaps, {} loop closures ({} searches), {} optimisations",
+                 result.scans_read, c.scans_accepted, c.nodes, c.submaps, c.loop_closures, c.loop_searches,
+                 c.optimizations);
+    for (const auto& [reason, n] : c.rejected) spdlog::warn("rejected {} scans: {}", n, reason);
+    for (const auto& [reason, n] : c.points_dropped) spdlog::info("dropped {} points: {}", n, reason);
+    if (result.malformed_lines) spdlog::warn("{} malformed lines skipped", result.malformed_lines);
+    if (c.odometry_ignored) spdlog::warn("odometry ignored at {} scans (invalid or jumping)", c.odometry_ignored);
+    if (!trajectory_out.empty()) {
+      slam::write_tum(trajectory_out, result.trajectory);
+      spdlog::info("trajectory: {} ({} poses)", trajectory_out, result.trajectory.size());
+    }
+    if (!map_out.empty()) {
+      const auto map = core.map();
+      slam::write_map_pgm_yaml(map_out, map);
+      auto image = slam::render_map(map, 1);
+      std::vector<slam::Rigid2> path;
+      for (const auto& p : result.trajectory) path.push_back(p.pose);
+      slam::draw_path(image, map, 1, path, {220, 30, 30});
+      slam::write_png(map_out + ".png", image);
+      spdlog::info("map: {}.pgm/.yaml/.png ({} x {} cells)", map_out, map.width, map.height);
+    }
+    return 0;
+  });
+}

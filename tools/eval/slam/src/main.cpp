@@ -1,0 +1,151 @@
+// flydar-eval-slam: accuracy of a SLAM trajectory.
+//
+//   flydar-eval-slam --trajectory traj.tum [--relations FILE.relations] [--truth truth.tum]
+//                    [--map PREFIX] [--png out.png]
+//   --relations: relation metric of Kümmerle et al. 2009 (mean +- sample std of |t|, |t|^2, |r|, |r|^2)
+//   --truth:     absolute trajectory error after SE(2) alignment (RMS, max)
+//   --png:       picture of the trajectory (and the aligned truth), over PREFIX.pgm when --map is given
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "flydar/common/cli.hpp"
+#include "flydar/common/log.hpp"
+#include "flydar/eval/slam/metrics.hpp"
+#include "flydar/slam/map_io.hpp"
+
+using namespace flydar;
+
+namespace {
+
+// Reads PREFIX.yaml + PREFIX.pgm written by flydar-slam (P5, map_server trinary values).
+slam::OccupancyMap read_map(const std::string& prefix) {
+  slam::OccupancyMap map;
+  std::ifstream yaml(prefix + ".yaml");
+  if (!yaml) throw cli::UsageError("cannot open map '" + prefix + ".yaml'");
+  std::string line;
+  while (std::getline(yaml, line)) {
+    if (line.rfind("resolution:", 0) == 0) map.resolution_m = std::stod(line.substr(11));
+    if (line.rfind("origin:", 0) == 0) {
+      std::sscanf(line.c_str(), "origin: [%lf, %lf", &map.origin_x_m, &map.origin_y_m);
+    }
+  }
+  std::ifstream pgm(prefix + ".pgm", std::ios::binary);
+  std::string magic;
+  pgm >> magic;
+  if (magic != "P5") throw cli::UsageError("'" + prefix + ".pgm' is not a binary PGM");
+  auto skip = [&] {
+    pgm >> std::ws;
+    while (pgm.peek() == '#') {
+      std::getline(pgm, line);
+      pgm >> std::ws;
+    }
+  };
+  int maxval = 0;
+  skip();
+  pgm >> map.width;
+  skip();
+  pgm >> map.height;
+  skip();
+  pgm >> maxval;
+  pgm.get();
+  std::vector<unsigned char> pixels(static_cast<std::size_t>(map.width) * map.height);
+  pgm.read(reinterpret_cast<char*>(pixels.data()), static_cast<std::streamsize>(pixels.size()));
+  if (!pgm) throw cli::UsageError("'" + prefix + ".pgm' is truncated");
+  map.data.resize(pixels.size());
+  for (int y = 0; y < map.height; ++y) {
+    for (int x = 0; x < map.width; ++x) {
+      const int v = pixels[static_cast<std::size_t>(map.height - 1 - y) * map.width + x];
+      map.data[static_cast<std::size_t>(y) * map.width + x] =
+          v == 205 ? std::int8_t{-1} : static_cast<std::int8_t>((255 - v) * 100 / 255);
+    }
+  }
+  return map;
+}
+
+// A blank map covering the poses (for pictures without a map).
+slam::OccupancyMap blank_map(const std::vector<std::vector<slam::Rigid2>>& paths) {
+  double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
+  for (const auto& path : paths) {
+    for (const auto& p : path) {
+      x0 = std::min(x0, p.x);
+      y0 = std::min(y0, p.y);
+      x1 = std::max(x1, p.x);
+      y1 = std::max(y1, p.y);
+    }
+  }
+  slam::OccupancyMap map;
+  map.resolution_m = std::max(0.02, std::max(x1 - x0, y1 - y0) / 1000.0);
+  map.origin_x_m = x0 - 20 * map.resolution_m;
+  map.origin_y_m = y0 - 20 * map.resolution_m;
+  map.width = static_cast<int>((x1 - x0) / map.resolution_m) + 40;
+  map.height = static_cast<int>((y1 - y0) / map.resolution_m) + 40;
+  map.data.assign(static_cast<std::size_t>(map.width) * map.height, 0);
+  return map;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return cli::guarded_main("flydar-eval-slam", [&] {
+    CLI::App app{"flydar-eval-slam: relation metric, absolute trajectory error and pictures of a SLAM trajectory"};
+    std::string trajectory, relations, truth, map_prefix, png;
+    double tolerance_ms = 1.0;
+    app.add_option("--trajectory", trajectory, "estimated trajectory (TUM)")->required();
+    app.add_option("--relations", relations, "reference relations (t1 t2 x y z roll pitch yaw)");
+    app.add_option("--truth", truth, "ground-truth trajectory (TUM)");
+    app.add_option("--map", map_prefix, "map PREFIX (PREFIX.pgm + PREFIX.yaml) under the picture");
+    app.add_option("--png", png, "picture of the trajectory to write");
+    app.add_option("--tolerance-ms", tolerance_ms, "stamp matching tolerance, ms")->capture_default_str();
+    if (auto rc = cli::parse(app, argc, argv)) return *rc;
+    log::init("eval-slam");
+    std::vector<slam::StampedPose2> estimate;
+    try {
+      estimate = slam::read_tum(trajectory);
+    } catch (const std::runtime_error& e) {
+      throw cli::UsageError(e.what());
+    }
+    const auto tol = static_cast<std::int64_t>(tolerance_ms * 1e6);
+    if (!relations.empty()) {
+      std::vector<eval::slam::Relation> rel;
+      try {
+        rel = eval::slam::read_relations(relations);
+      } catch (const std::runtime_error& e) {
+        throw cli::UsageError(e.what());
+      }
+      const auto m = eval::slam::relation_metric(estimate, rel, tol);
+      std::printf("relations: %zu evaluated, %zu without a pose within %.1f ms\n", m.relations, m.missing, tolerance_ms);
+      std::printf("abs. translational error  %.4f +- %.4f m\n", m.translation_m.mean, m.translation_m.std);
+      std::printf("sq. translational error   %.4f +- %.4f m^2\n", m.translation2_m2.mean, m.translation2_m2.std);
+      std::printf("abs. rotational error     %.3f +- %.3f deg\n", m.rotation_deg.mean, m.rotation_deg.std);
+      std::printf("sq. rotational error      %.3f +- %.3f deg^2\n", m.rotation2_deg2.mean, m.rotation2_deg2.std);
+    }
+    std::vector<slam::Rigid2> est_path, truth_path;
+    for (const auto& p : estimate) est_path.push_back(p.pose);
+    if (!truth.empty()) {
+      std::vector<slam::StampedPose2> gt;
+      try {
+        gt = slam::read_tum(truth);
+      } catch (const std::runtime_error& e) {
+        throw cli::UsageError(e.what());
+      }
+      const auto ate = eval::slam::absolute_trajectory_error(estimate, gt, tol);
+      std::printf("ATE: %zu poses matched, RMS %.4f m, max %.4f m (after SE(2) alignment)\n", ate.matched, ate.rms_m,
+                  ate.max_m);
+      // Draw the truth in the estimate's frame.
+      const slam::Rigid2 T_est_truth = ate.T_truth_estimate.inverse();
+      for (const auto& p : gt) truth_path.push_back(T_est_truth * p.pose);
+    }
+    if (!png.empty()) {
+      const slam::OccupancyMap map = map_prefix.empty() ? blank_map({est_path, truth_path}) : read_map(map_prefix);
+      auto image = slam::render_map(map, 1);
+      if (!truth_path.empty()) slam::draw_path(image, map, 1, truth_path, {30, 160, 30});
+      slam::draw_path(image, map, 1, est_path, {220, 30, 30});
+      slam::write_png(png, image);
+      std::printf("picture: %s (red: estimate%s)\n", png.c_str(), truth_path.empty() ? "" : ", green: truth");
+    }
+    return 0;
+  });
+}
