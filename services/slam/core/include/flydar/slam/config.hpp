@@ -56,9 +56,9 @@ struct SlamConfig {
   double loop_angular_window_rad = 0.35;
   double loop_min_score = 0.55;
   double loop_sampling_ratio = 0.1;   // fraction of (node, submap) pairs searched
-  double loop_translation_weight = 50.0;
-  double loop_rotation_weight = 200.0;
-  double loop_huber_scale = 1.5;
+  double loop_translation_weight = 200.0;
+  double loop_rotation_weight = 800.0;
+  double loop_huber_scale = 50.0;   // Huber loss on loop closures (weighted residual units; 0: none)
 
   // ---- pose graph
   int optimize_every_n_nodes = 90;
