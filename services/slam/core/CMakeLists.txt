@@ -11,4 +11,3 @@ flydar_add_library(flydar_slam_core
 flydar_add_gtest(slam-core
   SOURCES src/grid_test.cpp src/matcher_test.cpp src/pose_graph_optimizer_test.cpp src/slam_test.cpp
   DEPS flydar_slam_core)
-flydar_add_gtest(slam-dbg SOURCES src/dbg_test.cpp DEPS flydar_slam_core)

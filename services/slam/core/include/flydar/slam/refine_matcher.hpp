@@ -12,8 +12,8 @@ namespace flydar::slam {
 
 struct RefineOptions {
   double occupied_weight = 1.0;
-  double translation_weight = 10.0;  // pull towards the prior translation, 1/m
-  double rotation_weight = 40.0;     // pull towards the prior angle, 1/rad
+  double translation_weight = 1.0;   // pull towards the prior translation, 1/m
+  double rotation_weight = 1.0;      // pull towards the prior angle, 1/rad
   int max_iterations = 20;
 };
 
