@@ -38,14 +38,13 @@ int main(int argc, char** argv) {
     app.add_option("--resolution", config.resolution_m, "submap resolution, m")->capture_default_str();
     app.add_flag("--quiet", quiet, "no progress bar");
     if (auto rc = cli::parse(app, argc, argv)) return *rc;
-    log::init("slam", common.log_level);
-
     if (input.empty()) {
       if (!trajectory_out.empty()) throw cli::UsageError("--trajectory-out needs --input");
-      return slam::run_live(config, common);
+      return slam::run_live(config, common, map_out);
     }
     if (trajectory_out.empty() && map_out.empty()) throw cli::UsageError("--input needs --trajectory-out and/or --map-out");
 
+    log::init("slam", common.log_level);
     slam::Slam core(config);
     Progress progress("slam", 1000, quiet);
     slam::OfflineResult result;
