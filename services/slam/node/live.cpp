@@ -1,6 +1,8 @@
 // Live mode of flydar-slam: flydar/scan in; flydar/pose per scan and flydar/map about once a second
 // out (transient local), health at 1 Hz. Scans are queued by the DDS listener thread and processed
 // in order by the main thread; a full queue drops the oldest scan (counted).
+#include <spdlog/spdlog.h>
+
 #include <condition_variable>
 #include <deque>
 #include <mutex>

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "flydar/common/cli.hpp"
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
     if (trajectory_out.empty() && map_out.empty()) throw cli::UsageError("--input needs --trajectory-out and/or --map-out");
 
     log::init("slam", common.log_level);
+    if (!std::filesystem::is_regular_file(input)) throw cli::UsageError("cannot open input '" + input + "'");
     slam::Slam core(config);
     Progress progress("slam", 1000, quiet);
     slam::OfflineResult result;
