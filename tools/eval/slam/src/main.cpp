@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "flydar/common/cli.hpp"
+#include "flydar/common/config.hpp"
 #include "flydar/common/log.hpp"
 #include "flydar/eval/slam/metrics.hpp"
 #include "flydar/slam/map_io.hpp"
@@ -93,6 +94,14 @@ int main(int argc, char** argv) {
     CLI::App app{"flydar-eval-slam: relation metric, absolute trajectory error and pictures of a SLAM trajectory"};
     std::string trajectory, relations, truth, map_prefix, png;
     double tolerance_ms = 1.0;
+    std::string config_path;
+    // YAML keys (flags override): tolerance_ms.
+    if (auto path = cli::find_config_path(argc, argv)) {
+      ConfigMap config = ConfigMap::load_file(*path);
+      config.get("tolerance_ms", tolerance_ms, 0.0, 1e6);
+      config.finish();
+    }
+    app.add_option("--config", config_path, "YAML configuration file (key: tolerance_ms)");
     app.add_option("--trajectory", trajectory, "estimated trajectory (TUM)")->required();
     app.add_option("--relations", relations, "reference relations (t1 t2 x y z roll pitch yaw)");
     app.add_option("--truth", truth, "ground-truth trajectory (TUM)");
