@@ -1,0 +1,17 @@
+# Core of the rate estimator: the paper's EKF and the project's own estimator behind one
+# interface, the fixed-tick driver, configuration. No DDS here.
+flydar_add_library(flydar_rate_estimator_core
+  SOURCES src/types.cpp src/estimator.cpp src/paper_ekf.cpp src/iron_calibration.cpp src/mag_timing.cpp
+          src/quadrature_tracker.cpp src/tick_driver.cpp src/config.cpp
+  PUBLIC_DEPS flydar_common
+  PRIVATE_DEPS Eigen3::Eigen)
+
+# Synthetic spinning-IMU signals for tests (and quick benchmarks).
+flydar_add_library(flydar_rate_synthetic
+  SOURCES testing/synthetic.cpp
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/testing
+  PUBLIC_DEPS flydar_rate_estimator_core)
+
+flydar_add_gtest(rate_estimator_core
+  SOURCES src/mag_timing_test.cpp
+  DEPS flydar_rate_estimator_core flydar_rate_synthetic)

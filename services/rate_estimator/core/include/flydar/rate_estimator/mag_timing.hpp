@@ -1,0 +1,74 @@
+#pragma once
+// When was the magnetometer sample measured? PX4 gives it no timestamp: the IMU message only says
+// (fields_updated bits 6-8) that a new reading arrived since the previous message, so it was
+// measured at some instant in (t_prev, t]. At 10 Hz spin and a 4 ms IMU period that is up to 14
+// degrees of heading: this uncertainty must be modelled, not ignored.
+//
+// The magnetometer samples on its own clock: its instants form a regular grid d + (i - i0) T,
+// T close to 1 / mag rate but off by the sensor's clock error. Every fresh flag says one grid
+// instant lies in (t_prev, t]: two linear constraints on (T, d). The estimator keeps the exact
+// feasible set of (T, d) (a convex polygon, clipped by each new pair of half-planes, as in
+// set-membership estimation), and reports for the newest sample the range of instants the
+// polygon allows: the centre as the estimate, variance range^2 / 12. Over time the constraints
+// from different phases of the two clocks pin the grid to a fraction of the IMU period; with
+// exactly commensurate rates an ambiguity of gcd(IMU period, mag period) remains, and is reported.
+// Falls back to the plain interval (age = half of it, variance = length^2 / 12) until the grid is
+// numbered (min_events), when the constraints become inconsistent (jitter beyond the model, a
+// clock step: restarted and counted), and when the magnetometer is as fast as the IMU (every
+// message fresh: the grid cannot be numbered).
+// Cf. set-membership clock-skew estimation in network time synchronisation: Moon, Skelly,
+// Towsley, "Estimation and removal of clock skew from network delay measurements", INFOCOM 1999.
+#include <cstdint>
+#include <vector>
+
+namespace flydar::rate {
+
+struct MagTimingConfig {
+  int min_events = 24;          // events numbered by their mean spacing before the polygon starts
+  double period_span = 0.02;    // initial period range: guess * (1 +- period_span)
+  double dense_fraction = 0.9;  // fresh in more than this fraction of messages: dense (fallback)
+  double max_history_s = 600;   // restart the polygon after this long (slow clock drift)
+};
+
+class MagTiming {
+ public:
+  struct Estimate {
+    double age_s = 0;     // t - measurement instant, >= 0
+    double var_s2 = 0;
+    bool from_grid = false;
+  };
+  explicit MagTiming(const MagTimingConfig& config = {});
+  // Every accepted IMU sample in time order (t in s from any origin; keep it small for precision).
+  Estimate update(double t_s, bool mag_fresh);
+  void reset();
+  std::uint64_t restarts() const { return restarts_; }
+  double period_s() const;
+  bool locked() const { return !poly_.empty(); }
+
+ private:
+  struct Event {
+    std::int64_t index;
+    double lo, hi;
+  };
+  struct Vertex {
+    double period, offset;
+  };
+  void start_polygon();
+  bool clip(const Event& e);
+  bool clip_half_plane(double a, double b, double c);  // keeps a*period + b*offset <= c
+  void instant_range(std::int64_t index, double& lo, double& hi) const;
+  void restart();
+
+  MagTimingConfig config_;
+  bool have_prev_ = false;
+  double prev_t_ = 0;
+  double fresh_fraction_ = 0;
+  std::vector<Event> seed_;       // events before the polygon starts
+  std::int64_t ref_index_ = 0;    // i0
+  std::int64_t last_index_ = 0;
+  double start_t_ = 0;
+  std::vector<Vertex> poly_, scratch_;
+  std::uint64_t restarts_ = 0;
+};
+
+}  // namespace flydar::rate

@@ -1,0 +1,81 @@
+#pragma once
+// The paper's estimator, implemented as published: Tan et al., "Flydar: Magnetometer-based High
+// Angular Rate Estimation during Gyro Saturation for SLAM", ICRA 2020, Sections II-C and II-D
+// (eqs. 6-19), itself extending the single-sinusoid frequency EKF of its reference [13].
+//
+//   state    x = [w_bias, y_k, y_{k-1}]                         (eq. 14)
+//   control  u = saturated gyro z, rad/s                        (eq. 15)
+//   model    x_{k+1} = [x1, 2 cos((u + x1) Ts) x2 - x3, x2]     (eq. 16, the linear predictor of a
+//                                                                sinusoid, eq. 12-13)
+//   measure  z_k = x2: normalised magnetometer x, m_x / |m|     (eq. 17)
+//   rate     w_h = u + x1                                       (eq. 8: w_bias = w_h - w_gyro)
+//
+// Sign of the rate: the paper's eq. 18 prints w_h = u - x1, which contradicts its own eq. 8 and
+// eq. 16 (where the predictor's frequency is u + x1). This implementation uses u + x1 throughout.
+//
+// The EKF runs at a fixed period Ts (one tick). Each tick uses the newest magnetometer sample,
+// extrapolated to the tick instant by the polar extrapolation of eq. 19,
+//   z_k = z_{k-1} cos(theta_{k-1} + w_h (t_k - t_{k-1})) / cos(theta_{k-1}),
+// where theta_{k-1} = atan2(-m_y, m_x) is the phase of that sample (heading convention of
+// types.hpp; both axes are used only for this phase) and t_{k-1} the time of the IMU message that
+// carried it. Since z_{k-1} / cos(theta_{k-1}) is the normalised horizontal magnitude r, the
+// equation is evaluated as r cos(theta + w_h dt) when |cos theta| < cos_floor, which removes the
+// singularity without changing the value.
+//
+// Beyond the paper (which does not say): it starts with w_bias = initial_bias_rad_s, declares
+// itself lost after gap_s without IMU or magnetometer data and restarts its sinusoid states (keeping
+// the bias) when data returns; its heading output is the extrapolated raw magnetometer phase.
+#include "flydar/rate_estimator/estimator.hpp"
+#include "flydar/rate_estimator/north_crossings.hpp"
+
+namespace flydar::rate {
+
+struct PaperEkfConfig {
+  double tick_hz = 200.0;            // EKF rate 1/Ts; the tick driver must tick at this rate
+  double q_bias = 4e-4;              // process noise of w_bias per tick, (rad/s)^2
+  double q_y = 1e-6;                 // process noise of y_k per tick (normalised field)^2
+  double r = 4e-4;                   // variance of the normalised magnetometer x
+  double initial_bias_rad_s = 0.0;
+  double initial_bias_var = 1.0;     // (rad/s)^2
+  double gap_s = 1.0;                // no IMU or magnetometer for this long: lost
+  double lock_s = 1.0;               // initialising for this long after a (re)start
+  double cos_floor = 0.05;           // see eq. 19 above
+};
+
+class PaperEkf final : public Estimator {
+ public:
+  explicit PaperEkf(const PaperEkfConfig& config = {});
+  Method method() const override { return Method::Paper; }
+  RateOutput tick(std::int64_t t_ns) override;
+  void reset() override;
+
+  // The EKF state [w_bias, y_k, y_{k-1}] (for tests and the Fig. 8-like plot).
+  double state(int i) const { return x_[i]; }
+  // The measurement used by the latest tick (eq. 19).
+  double last_measurement() const { return z_; }
+
+ protected:
+  void add_screened(const ImuInput& s) override;
+
+ private:
+  void restart(double z);
+
+  PaperEkfConfig config_;
+  double ts_;
+  // Newest inputs.
+  bool have_imu_ = false, have_mag_ = false;
+  std::int64_t imu_t_ns_ = 0, mag_t_ns_ = 0;
+  double u_ = 0;
+  double mag_xn_ = 0, mag_r_ = 0, mag_theta_ = 0;
+  bool saturated_ = false;
+  // Filter.
+  bool running_ = false;
+  std::int64_t start_ns_ = 0;
+  double x_[3] = {0, 0, 0};
+  double p_[3][3] = {};
+  double z_ = 0;
+  double rate_ = 0;
+  NorthCrossings north_;
+};
+
+}  // namespace flydar::rate

@@ -1,0 +1,142 @@
+#include "flydar/rate_estimator/mag_timing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace flydar::rate {
+
+MagTiming::MagTiming(const MagTimingConfig& config) : config_(config) {}
+
+void MagTiming::reset() {
+  const auto r = restarts_;
+  *this = MagTiming(config_);
+  restarts_ = r;
+}
+
+void MagTiming::restart() {
+  seed_.clear();
+  poly_.clear();
+  ++restarts_;
+}
+
+double MagTiming::period_s() const {
+  if (poly_.empty()) return 0;
+  double s = 0;
+  for (const auto& v : poly_) s += v.period;
+  return s / static_cast<double>(poly_.size());
+}
+
+bool MagTiming::clip_half_plane(double a, double b, double c) {
+  scratch_.clear();
+  const std::size_t n = poly_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vertex& p = poly_[i];
+    const Vertex& q = poly_[(i + 1) % n];
+    const double fp = a * p.period + b * p.offset - c;
+    const double fq = a * q.period + b * q.offset - c;
+    if (fp <= 0) scratch_.push_back(p);
+    if ((fp < 0 && fq > 0) || (fp > 0 && fq < 0)) {
+      const double s = fp / (fp - fq);
+      scratch_.push_back({p.period + s * (q.period - p.period), p.offset + s * (q.offset - p.offset)});
+    }
+  }
+  poly_.swap(scratch_);
+  return poly_.size() >= 3;
+}
+
+// Event i: lo < offset + (i - i0) * period <= hi.
+bool MagTiming::clip(const Event& e) {
+  const double k = static_cast<double>(e.index - ref_index_);
+  return clip_half_plane(k, 1.0, e.hi) && clip_half_plane(-k, -1.0, -e.lo);
+}
+
+void MagTiming::instant_range(std::int64_t index, double& lo, double& hi) const {
+  const double k = static_cast<double>(index - ref_index_);
+  lo = std::numeric_limits<double>::infinity();
+  hi = -lo;
+  for (const auto& v : poly_) {
+    const double t = v.offset + k * v.period;
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+}
+
+void MagTiming::start_polygon() {
+  const Event& a = seed_.front();
+  const Event& b = seed_.back();
+  const double guess = (0.5 * (b.lo + b.hi) - 0.5 * (a.lo + a.hi)) / static_cast<double>(b.index - a.index);
+  ref_index_ = a.index;
+  poly_ = {{guess * (1 - config_.period_span), a.lo},
+           {guess * (1 + config_.period_span), a.lo},
+           {guess * (1 + config_.period_span), a.hi},
+           {guess * (1 - config_.period_span), a.hi}};
+  for (const Event& e : seed_) {
+    if (!clip(e)) {
+      restart();
+      return;
+    }
+  }
+  start_t_ = a.lo;
+}
+
+MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
+  if (!have_prev_) {
+    have_prev_ = true;
+    prev_t_ = t_s;
+    return {0.0, 1e-5, false};  // no interval yet: a few milliseconds of doubt
+  }
+  const double lo = prev_t_, hi = t_s;
+  prev_t_ = t_s;
+  fresh_fraction_ += 0.02 * ((mag_fresh ? 1.0 : 0.0) - fresh_fraction_);
+  if (!mag_fresh) return {};
+  const double len = hi - lo;
+  const Estimate fallback{0.5 * len, len * len / 12.0, false};
+  if (fresh_fraction_ > config_.dense_fraction) {
+    if (!seed_.empty() || !poly_.empty()) restart();
+    return fallback;
+  }
+
+  if (poly_.empty()) {
+    // Number by the mean spacing so far (consecutive unless a reading was clearly skipped).
+    std::int64_t index = 0;
+    if (!seed_.empty()) {
+      const Event& last = seed_.back();
+      const double last_mid = 0.5 * (last.lo + last.hi), mid = 0.5 * (lo + hi);
+      const double mean = seed_.size() > 1 ? (last_mid - 0.5 * (seed_.front().lo + seed_.front().hi)) /
+                                                 static_cast<double>(last.index - seed_.front().index)
+                                           : mid - last_mid;
+      index = last.index + std::max<std::int64_t>(1, std::llround((mid - last_mid) / mean));
+    }
+    seed_.push_back({index, lo, hi});
+    last_index_ = index;
+    if (static_cast<int>(seed_.size()) >= config_.min_events) start_polygon();
+    return fallback;
+  }
+
+  // Number by the grid.
+  double glo = 0, ghi = 0;
+  instant_range(last_index_ + 1, glo, ghi);
+  const double period = period_s();
+  const double next = 0.5 * (glo + ghi);
+  const std::int64_t index = last_index_ + 1 + std::max<std::int64_t>(0, std::llround((hi - next) / period - 0.5));
+  const Event e{index, lo, hi};
+  std::vector<Vertex> before = poly_;
+  if (!clip(e) || t_s - start_t_ > config_.max_history_s) {
+    // Inconsistent with everything so far: start again from this event.
+    restart();
+    seed_.push_back({0, lo, hi});
+    last_index_ = 0;
+    return fallback;
+  }
+  last_index_ = index;
+  instant_range(index, glo, ghi);
+  Estimate est;
+  const double centre = 0.5 * (glo + ghi);
+  est.age_s = std::clamp(t_s - centre, 0.0, len);
+  est.var_s2 = (ghi - glo) * (ghi - glo) / 12.0;
+  est.from_grid = true;
+  return est;
+}
+
+}  // namespace flydar::rate

@@ -1,0 +1,127 @@
+#include "flydar/rate_estimator/paper_ekf.hpp"
+
+#include <cmath>
+
+#include "flydar/common/frames.hpp"
+#include "flydar/common/time.hpp"
+
+namespace flydar::rate {
+
+PaperEkf::PaperEkf(const PaperEkfConfig& config) : config_(config), ts_(1.0 / config.tick_hz) { reset(); }
+
+void PaperEkf::reset() {
+  have_imu_ = have_mag_ = running_ = false;
+  x_[0] = config_.initial_bias_rad_s;
+  x_[1] = x_[2] = 0;
+  rate_ = 0;
+  north_.reset();
+}
+
+void PaperEkf::add_screened(const ImuInput& s) {
+  have_imu_ = true;
+  imu_t_ns_ = s.t_ns;
+  u_ = s.gyro_z_rad_s;
+  const double range = s.gyro_range_rad_s;
+  saturated_ = s.gyro_clipped || (range > 0 && std::abs(u_) >= range);
+  if (s.mag_fresh) {
+    const double norm = std::sqrt(s.mag_x * s.mag_x + s.mag_y * s.mag_y + s.mag_z * s.mag_z);
+    if (norm > 0) {
+      const double xn = s.mag_x / norm, yn = s.mag_y / norm;
+      have_mag_ = true;
+      mag_t_ns_ = s.t_ns;
+      mag_xn_ = xn;
+      mag_r_ = std::hypot(xn, yn);
+      mag_theta_ = std::atan2(-yn, xn);
+    }
+  }
+}
+
+void PaperEkf::restart(double z) {
+  running_ = true;
+  x_[1] = x_[2] = z;
+  for (auto& row : p_) row[0] = row[1] = row[2] = 0;
+  p_[0][0] = config_.initial_bias_var;
+  p_[1][1] = p_[2][2] = config_.r;
+}
+
+RateOutput PaperEkf::tick(std::int64_t t_ns) {
+  RateOutput out;
+  out.t_ns = t_ns;
+  out.method = Method::Paper;
+  out.gyro_saturated = saturated_;
+  const std::int64_t gap = static_cast<std::int64_t>(config_.gap_s * 1e9);
+  if (!have_imu_ || !have_mag_) {
+    out.state = State::Initialising;
+    return out;
+  }
+  if (t_ns - imu_t_ns_ > gap || t_ns - mag_t_ns_ > gap) {
+    running_ = false;  // restart the sinusoid states (the bias is kept) when data returns
+    out.state = State::Lost;
+    out.rate_rad_s = rate_;
+    out.gyro_bias_rad_s = x_[0];
+    out.rate_variance = p_[0][0];
+    return out;
+  }
+
+  // Eq. 19: the newest magnetometer sample extrapolated to this tick with the previous rate.
+  const double dt = ns_to_s(t_ns - mag_t_ns_);
+  const double phase = mag_theta_ + rate_ * dt;
+  const double c = std::cos(mag_theta_);
+  const double z = std::abs(c) >= config_.cos_floor ? mag_xn_ * std::cos(phase) / c : mag_r_ * std::cos(phase);
+  z_ = z;
+  if (!running_) {
+    restart(z);
+    start_ns_ = t_ns;
+  } else {
+    // Prediction, eq. 16, and its Jacobian.
+    const double w = (u_ + x_[0]) * ts_;
+    const double cw = std::cos(w), sw = std::sin(w);
+    const double f10 = -2.0 * sw * ts_ * x_[1];
+    const double f11 = 2.0 * cw;
+    const double x1 = f11 * x_[1] - x_[2];
+    x_[2] = x_[1];
+    x_[1] = x1;
+    // P = F P F' + Q with F = [[1,0,0],[f10,f11,-1],[0,1,0]].
+    double fp[3][3];
+    for (int j = 0; j < 3; ++j) {
+      fp[0][j] = p_[0][j];
+      fp[1][j] = f10 * p_[0][j] + f11 * p_[1][j] - p_[2][j];
+      fp[2][j] = p_[1][j];
+    }
+    double np[3][3];
+    for (int i = 0; i < 3; ++i) {
+      np[i][0] = fp[i][0];
+      np[i][1] = fp[i][0] * f10 + fp[i][1] * f11 - fp[i][2];
+      np[i][2] = fp[i][1];
+    }
+    np[0][0] += config_.q_bias;
+    np[1][1] += config_.q_y;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) p_[i][j] = np[i][j];
+
+    // Update with z (eq. 17: H = [0 1 0]).
+    const double s = p_[1][1] + config_.r;
+    const double innov = z - x_[1];
+    double k[3];
+    for (int i = 0; i < 3; ++i) k[i] = p_[i][1] / s;
+    for (int i = 0; i < 3; ++i) x_[i] += k[i] * innov;
+    double p1[3];
+    for (int j = 0; j < 3; ++j) p1[j] = p_[1][j];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) p_[i][j] -= k[i] * p1[j];
+  }
+
+  rate_ = u_ + x_[0];  // eq. 8 (see the header on the sign of eq. 18)
+  out.state = (t_ns - start_ns_) >= static_cast<std::int64_t>(config_.lock_s * 1e9) ? State::Tracking
+                                                                                     : State::Initialising;
+  out.rate_rad_s = rate_;
+  out.gyro_bias_rad_s = x_[0];
+  out.rate_variance = p_[0][0];
+  out.heading_rad = wrap_2pi(phase);
+  out.heading_valid = out.state == State::Tracking;
+  out.heading_variance = mag_r_ > 0 ? config_.r / (mag_r_ * mag_r_) + p_[0][0] * dt * dt : kPi * kPi;
+  out.revolution = out.heading_valid ? north_.update(out.heading_rad) : north_.count();
+  return out;
+}
+
+}  // namespace flydar::rate

@@ -1,0 +1,72 @@
+#pragma once
+// Accuracy metrics of a rate/heading estimate against truth (flydar-eval-rate and the benchmarks).
+//
+// Definitions (also in services/rate_estimator/README.md):
+//  - RMS rate error: over every tick from the estimator's first "tracking" tick to the end
+//    (ticks in other states count too: an estimator does not get to skip its bad moments).
+//  - Steady state: ticks where the true rate moved less than steady_tol_hz over the preceding
+//    steady_window_s; std = standard deviation of the error there, after removing each steady
+//    segment's mean (bias reported separately).
+//  - Settling time after a step of the command: time from the step until |estimate - truth|
+//    stays below settle_fraction of the step size (until the next step or the end).
+//  - Heading RMS: wrapped heading error over tracking ticks with a valid heading.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace flydar::eval {
+
+struct EstimateSeries {
+  std::vector<double> t_s, rate_hz, heading_rad;
+  std::vector<std::uint8_t> tracking;       // 1 if the estimator said "tracking"
+  std::vector<std::uint8_t> heading_valid;
+};
+
+// Truth sampled at arbitrary instants (interpolated linearly; heading unwrapped internally).
+class TruthSeries {
+ public:
+  TruthSeries() = default;
+  TruthSeries(std::vector<double> t_s, std::vector<double> rate_hz, std::vector<double> heading_rad,
+              std::vector<double> command_hz = {});
+  double rate_hz(double t) const;
+  double heading_rad(double t) const;  // [0, 2 pi)
+  double command_hz(double t) const;
+  bool empty() const { return t_.empty(); }
+  double start() const { return t_.front(); }
+  double end() const { return t_.back(); }
+  // Instants where the command changed by more than min_step_hz (with the step size).
+  std::vector<std::pair<double, double>> command_steps(double min_step_hz = 0.05) const;
+  const std::vector<double>& times() const { return t_; }
+  const std::vector<double>& rates() const { return rate_; }
+
+ private:
+  std::size_t index(double t, double& f) const;
+  std::vector<double> t_, rate_, unwrapped_, command_;
+};
+
+struct MetricsConfig {
+  double steady_window_s = 1.0;
+  double steady_tol_hz = 0.005;
+  double settle_fraction = 0.01;
+  double min_step_hz = 0.05;
+};
+
+struct Metrics {
+  std::size_t ticks = 0;
+  double first_lock_s = -1;        // first tracking tick, s after the estimate's first tick
+  double tracking_fraction = 0;    // of ticks after the first lock
+  double rms_rate_hz = 0;
+  double max_abs_rate_hz = 0;
+  std::size_t steady_ticks = 0;
+  double steady_rms_hz = 0;
+  double steady_std_hz = 0;        // segment means removed
+  double steady_bias_hz = 0;       // mean error in steady state
+  double heading_rms_deg = 0;
+  double heading_bias_deg = 0;
+  std::vector<double> settling_s;  // one per command step (NaN: never settled)
+  double settling_median_s = 0;
+};
+
+Metrics compute_metrics(const EstimateSeries& est, const TruthSeries& truth, const MetricsConfig& config = {});
+
+}  // namespace flydar::eval
