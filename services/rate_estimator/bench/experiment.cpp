@@ -19,9 +19,18 @@ int main(int argc, char** argv) {
   sc.duration_s = 90;
   sc.command.clear();
   for (int i = 0; i < 15; ++i) sc.command.push_back({i * 6.0, 3.0 + i * (8.0 / 14.0)});
+  if (const char* e = std::getenv("CONST")) {
+    sc.command = {{0.0, std::atof(e)}};
+    if (const char* e2 = std::getenv("CONST2")) sc.command.push_back({45.0, std::atof(e2)});
+  }
   if (argc > 1) sc.imu_hz = std::atof(argv[1]);
   if (argc > 2) sc.mag_hz = std::atof(argv[2]);
   if (argc > 3) sc.mag_noise_g = std::atof(argv[3]);
+  // As the simulator's defaults (tools/sim): commensurate 200/100 Hz, 0.5 ms latency, jitter.
+  if (std::getenv("SIMLIKE")) {
+    sc.imu_hz = 200; sc.mag_hz = 100; sc.mag_clock_ppm = 0; sc.mag_latency_s = 5e-4; sc.mag_jitter_s = 1e-4;
+    sc.mag_noise_g = 0.002; sc.field_h_g = 0.399; sc.tau_s = 0.4; sc.gyro_noise_rad_s = 0.0025;
+  }
   auto run = testing::generate(sc);
   std::vector<double> tt, tr, th, tc;
   for (std::size_t i = 0; i < run.truth.t_s.size(); i += 10) {
@@ -34,12 +43,18 @@ int main(int argc, char** argv) {
     tc.push_back(cmd);
   }
   eval::TruthSeries truth(tt, tr, th, tc);
+  FILE* dump = std::getenv("DUMP") ? std::fopen(std::getenv("DUMP"), "w") : nullptr;
   for (Method m : {Method::Paper, Method::Own}) {
     RateEstimatorConfig c;
     c.method = m;
     auto env = [](const char* n, double& v) { if (const char* e = std::getenv(n)) v = std::atof(e); };
-    env("JERK", c.own.jerk_psd);
-    env("JERKM", c.own.jerk_psd_manoeuvre);
+    env("TW", c.own.target_walk);
+    env("TWM", c.own.target_walk_manoeuvre);
+    env("TAU", c.own.rate_time_constant_s);
+    env("MLSD", c.own.mag_latency_sd_s);
+    env("TWALK", c.own.timing_walk);
+    env("JIT", c.own.timing.jitter_s);
+    double uc = 1; env("UC", uc); c.own.use_centripetal = uc != 0;
     env("MNIS", c.own.manoeuvre_nis);
     env("HOLD", c.own.manoeuvre_hold_s);
     env("QB", c.paper.q_bias);
@@ -60,6 +75,10 @@ int main(int argc, char** argv) {
         es.heading_rad.push_back(o.heading_rad);
         es.tracking.push_back(o.state == State::Tracking);
         es.heading_valid.push_back(o.heading_valid);
+        if (dump) std::fprintf(dump, "%s,%.6f,%.6f,%.6f,%d,%d\n", to_string(m), ns_to_s(o.t_ns), rad_s_to_hz(o.rate_rad_s),
+                               truth.rate_hz(ns_to_s(o.t_ns)), o.gyro_saturated, m == Method::Own ? int(static_cast<QuadratureTracker*>(est.get())->manoeuvring()) : 0);
+        if (dump && m == Method::Own) { auto* q = static_cast<QuadratureTracker*>(est.get());
+          std::fprintf(dump, "dbg,%.4f,%.6f,%.6f,%.4f,%d,%.5f,%.5f\n", ns_to_s(o.t_ns), q->state(4), std::sqrt(q->covariance(4,4)), q->state(5), int(o.state), q->state(3), wrap_pi(o.heading_rad - truth.heading_rad(ns_to_s(o.t_ns)))); }
       });
     }
     auto r = eval::compute_metrics(es, truth);

@@ -2,7 +2,7 @@
 # interface, the fixed-tick driver, configuration. No DDS here.
 flydar_add_library(flydar_rate_estimator_core
   SOURCES src/types.cpp src/estimator.cpp src/paper_ekf.cpp src/iron_calibration.cpp src/mag_timing.cpp
-          src/quadrature_tracker.cpp src/tick_driver.cpp src/config.cpp
+          src/centripetal.cpp src/quadrature_tracker.cpp src/tick_driver.cpp src/config.cpp
   PUBLIC_DEPS flydar_common
   PRIVATE_DEPS Eigen3::Eigen)
 

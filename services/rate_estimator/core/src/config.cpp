@@ -28,11 +28,18 @@ void load(ConfigMap& map, RateEstimatorConfig& c) {
   o.get("gyro_margin", q.gyro_margin, 0.0, 0.5)
       .get("gyro_noise_rad_s", q.gyro_noise_rad_s, 1e-6, 10.0)
       .get("gyro_bias_walk", q.gyro_bias_walk, 0.0, 10.0)
-      .get("jerk_psd", q.jerk_psd, 0.0, 1e9)
-      .get("jerk_psd_manoeuvre", q.jerk_psd_manoeuvre, 0.0, 1e12)
+      .get("rate_time_constant_s", q.rate_time_constant_s, 0.01, 100.0)
+      .get("target_walk", q.target_walk, 0.0, 1e4)
+      .get("target_walk_manoeuvre", q.target_walk_manoeuvre, 0.0, 1e6)
       .get("manoeuvre_nis", q.manoeuvre_nis, 1.0, 1e3)
       .get("manoeuvre_hold_s", q.manoeuvre_hold_s, 0.0, 10.0)
       .get("phase_noise_floor_rad", q.phase_noise_floor_rad, 0.0, 1.0)
+      .get("timing_walk", q.timing_walk, 0.0, 1.0)
+      .get("mag_latency_sd_s", q.mag_latency_sd_s, 0.0, 0.1)
+      .get("use_centripetal", q.use_centripetal)
+      .get("accel_range_m_s2", q.accel_range_m_s2, 1.0, 1e4)
+      .get("accel_noise_m_s2", q.accel_noise_m_s2, 1e-6, 100.0)
+      .get("centripetal_walk", q.centripetal_walk, 0.0, 100.0)
       .get("gate_sigma", q.gate_sigma, 1.0, 100.0)
       .get("max_outliers", q.max_outliers, 1, 1000)
       .get("lock_updates", q.lock_updates, 1, 10000)
@@ -48,7 +55,13 @@ void load(ConfigMap& map, RateEstimatorConfig& c) {
   timing.get("min_events", q.timing.min_events, 3, 100000)
       .get("period_span", q.timing.period_span, 1e-6, 0.5)
       .get("dense_fraction", q.timing.dense_fraction, 0.0, 1.0)
-      .get("max_history_s", q.timing.max_history_s, 1.0, 1e6);
+      .get("max_history_s", q.timing.max_history_s, 1.0, 1e6)
+      .get("jitter_s", q.timing.jitter_s, 0.0, 0.1);
+  ConfigMap cen = o.section("centripetal");
+  cen.get("memory_samples", q.centripetal.memory_samples, 10.0, 1e9)
+      .get("min_radius_m", q.centripetal.min_radius_m, 0.0, 10.0)
+      .get("min_spread_rad2_s2", q.centripetal.min_spread_rad2_s2, 0.0, 1e6)
+      .get("min_samples", q.centripetal.min_samples, 2, 100000000);
 }
 
 std::unique_ptr<Estimator> make_estimator(const RateEstimatorConfig& c) {

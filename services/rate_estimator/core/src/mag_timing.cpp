@@ -10,14 +10,18 @@ MagTiming::MagTiming(const MagTimingConfig& config) : config_(config) {}
 
 void MagTiming::reset() {
   const auto r = restarts_;
+  const auto g = generation_;
   *this = MagTiming(config_);
   restarts_ = r;
+  generation_ = g + 1;
 }
 
 void MagTiming::restart() {
   seed_.clear();
   poly_.clear();
+  have_centre_ = false;
   ++restarts_;
+  ++generation_;
 }
 
 double MagTiming::period_s() const {
@@ -48,7 +52,8 @@ bool MagTiming::clip_half_plane(double a, double b, double c) {
 // Event i: lo < offset + (i - i0) * period <= hi.
 bool MagTiming::clip(const Event& e) {
   const double k = static_cast<double>(e.index - ref_index_);
-  return clip_half_plane(k, 1.0, e.hi) && clip_half_plane(-k, -1.0, -e.lo);
+  const double j = config_.jitter_s;
+  return clip_half_plane(k, 1.0, e.hi + j) && clip_half_plane(-k, -1.0, -(e.lo - j));
 }
 
 void MagTiming::instant_range(std::int64_t index, double& lo, double& hi) const {
@@ -67,10 +72,11 @@ void MagTiming::start_polygon() {
   const Event& b = seed_.back();
   const double guess = (0.5 * (b.lo + b.hi) - 0.5 * (a.lo + a.hi)) / static_cast<double>(b.index - a.index);
   ref_index_ = a.index;
-  poly_ = {{guess * (1 - config_.period_span), a.lo},
-           {guess * (1 + config_.period_span), a.lo},
-           {guess * (1 + config_.period_span), a.hi},
-           {guess * (1 - config_.period_span), a.hi}};
+  const double j = config_.jitter_s;
+  poly_ = {{guess * (1 - config_.period_span), a.lo - j},
+           {guess * (1 + config_.period_span), a.lo - j},
+           {guess * (1 + config_.period_span), a.hi + j},
+           {guess * (1 - config_.period_span), a.hi + j}};
   for (const Event& e : seed_) {
     if (!clip(e)) {
       restart();
@@ -78,6 +84,7 @@ void MagTiming::start_polygon() {
     }
   }
   start_t_ = a.lo;
+  ++generation_;
 }
 
 MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
@@ -91,7 +98,7 @@ MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
   fresh_fraction_ += 0.02 * ((mag_fresh ? 1.0 : 0.0) - fresh_fraction_);
   if (!mag_fresh) return {};
   const double len = hi - lo;
-  const Estimate fallback{0.5 * len, len * len / 12.0, false};
+  const Estimate fallback{0.5 * len, len * len / 12.0, false, len};
   if (fresh_fraction_ > config_.dense_fraction) {
     if (!seed_.empty() || !poly_.empty()) restart();
     return fallback;
@@ -121,7 +128,7 @@ MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
   const double next = 0.5 * (glo + ghi);
   const std::int64_t index = last_index_ + 1 + std::max<std::int64_t>(0, std::llround((hi - next) / period - 0.5));
   const Event e{index, lo, hi};
-  std::vector<Vertex> before = poly_;
+  const double step = period_s() * static_cast<double>(index - last_index_);
   if (!clip(e) || t_s - start_t_ > config_.max_history_s) {
     // Inconsistent with everything so far: start again from this event.
     restart();
@@ -133,8 +140,16 @@ MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
   instant_range(index, glo, ghi);
   Estimate est;
   const double centre = 0.5 * (glo + ghi);
-  est.age_s = std::clamp(t_s - centre, 0.0, len);
-  est.var_s2 = (ghi - glo) * (ghi - glo) / 12.0;
+  est.age_s = std::clamp(t_s - centre, -config_.jitter_s, len + config_.jitter_s);
+  // The range is at least the jitter allowance wide; within the message interval it cannot be wider.
+  const double width = std::min(ghi - glo, len + 2 * config_.jitter_s);
+  est.var_s2 = width * width / 12.0;
+  est.range_s = width;
+  // The centre's departure from a regular advance since the previous event: how far the estimate of
+  // the grid moved (the true instants advance by the period; jitter aside).
+  est.shift_s = have_centre_ ? centre - last_centre_ - step : 0.0;
+  last_centre_ = centre;
+  have_centre_ = true;
   est.from_grid = true;
   return est;
 }

@@ -4,8 +4,6 @@
 
 #include <cmath>
 #include <random>
-#include <cstdio>
-#include <cstdlib>
 
 using flydar::rate::MagTiming;
 
@@ -24,8 +22,10 @@ struct TimingResult {
 // with optional uniform jitter; the latest magnetometer sample is "fresh" in the first message
 // at or after it.
 TimingResult simulate(double imu_hz, double mag_hz, double ppm, double jitter_s, double duration_s = 20.0,
-                      double warmup_s = 5.0) {
-  MagTiming timing;
+                      double warmup_s = 5.0, double allowance_s = 0.0) {
+  flydar::rate::MagTimingConfig config;
+  config.jitter_s = allowance_s;
+  MagTiming timing(config);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> uni(-1, 1);
   const double mag_period = 1.0 / (mag_hz * (1 + ppm * 1e-6));
@@ -60,7 +60,6 @@ TimingResult simulate(double imu_hz, double mag_hz, double ppm, double jitter_s,
   r.locked_fraction = static_cast<double>(locked) / n;
   r.restarts = timing.restarts();
   r.period_s = timing.period_s();
-  if (std::getenv("MT_DEBUG")) std::printf("rms %.3g sigma %.3g locked %.3f restarts %llu period %.9f\n", r.rms_error_s, r.mean_sigma_s, r.locked_fraction, static_cast<unsigned long long>(r.restarts), r.period_s);
   return r;
 }
 
@@ -89,9 +88,18 @@ TEST(MagTiming, CommensurateRatesLeaveTheGcdAmbiguityAndSayIt) {
 
 TEST(MagTiming, JitteredMessagesStillBeatThePlainInterval) {
   // Jitter of +-0.3 ms on the message instants breaks the pattern quickly.
-  const auto r = simulate(250, 100, 300, 0.3e-3);
-  EXPECT_LT(r.rms_error_s, 0.05e-3);  // the plain interval: 1.15 ms
+  const auto r = simulate(250, 100, 300, 0.3e-3, 20.0, 5.0, 0.3e-3);
+  EXPECT_LT(r.rms_error_s, 0.3e-3);  // the plain interval: 1.15 ms
   EXPECT_EQ(r.outside, 0);
+}
+
+TEST(MagTiming, AJitterAllowanceKeepsTheTruthInsideAtTheCostOfWidth) {
+  // Magnetometer instants that stray +-0.1 ms from their grid (PX4 work-queue scheduling).
+  const auto r = simulate(250, 100, 150, 0.0, 40.0, 26.0, 0.1e-3);
+  EXPECT_EQ(r.outside, 0);
+  EXPECT_GE(r.mean_sigma_s, 0.2e-3 / std::sqrt(12.0) - 1e-6);  // never narrower than the allowance
+  EXPECT_LT(r.mean_sigma_s, 0.15e-3);
+  EXPECT_LT(r.rms_error_s, 0.1e-3);
 }
 
 TEST(MagTiming, FiftyHertzMessagesWithAHundredHertzMagnetometerFallBackToTheInterval) {

@@ -8,15 +8,19 @@
 #include "flydar/common/time.hpp"
 
 namespace flydar::rate {
+namespace {
+enum : int { kPsi = 0, kW = 1, kC = 2, kB = 3, kD = 4, kE = 5 };
+}
 
 QuadratureTracker::QuadratureTracker(const QuadratureTrackerConfig& config)
-    : config_(config), iron_(config.iron), timing_(config.timing) {
+    : config_(config), iron_(config.iron), timing_(config.timing), centripetal_(config.centripetal) {
   reset();
 }
 
 void QuadratureTracker::reset() {
   iron_.reset();
   timing_.reset();
+  centripetal_.reset();
   north_.reset();
   have_t0_ = false;
   t_ = 0;
@@ -28,7 +32,9 @@ void QuadratureTracker::reset() {
   for (auto& row : p_)
     for (auto& v : row) v = 0;
   radial_var_ = 0.05 * 0.05;
+  accel_var_ = 1.0;
   have_bias_ = false;
+  timing_generation_ = timing_.generation();
   acq_.clear();
 }
 
@@ -36,54 +42,81 @@ double QuadratureTracker::phase_noise_rad() const {
   return std::sqrt(std::max(radial_var_, config_.phase_noise_floor_rad * config_.phase_noise_floor_rad));
 }
 
-void QuadratureTracker::predict(double dt) {
-  if (dt <= 0) return;
-  const double h = 0.5 * dt * dt;
-  // x = F x
-  x_[0] += dt * x_[1] + h * x_[2];
-  x_[1] += dt * x_[2];
-  // P = F P F' + Q, F = [[1 dt h 0] [0 1 dt 0] [0 0 1 0] [0 0 0 1]]
-  double a[4][4];
-  for (int j = 0; j < 4; ++j) {
-    a[0][j] = p_[0][j] + dt * p_[1][j] + h * p_[2][j];
-    a[1][j] = p_[1][j] + dt * p_[2][j];
-    a[2][j] = p_[2][j];
-    a[3][j] = p_[3][j];
-  }
-  for (int i = 0; i < 4; ++i) {
-    p_[i][0] = a[i][0] + dt * a[i][1] + h * a[i][2];
-    p_[i][1] = a[i][1] + dt * a[i][2];
-    p_[i][2] = a[i][2];
-    p_[i][3] = a[i][3];
-  }
-  const double q = t_ < manoeuvre_until_ ? config_.jerk_psd_manoeuvre : config_.jerk_psd;
-  const double dt2 = dt * dt, dt3 = dt2 * dt;
-  p_[0][0] += q * dt3 * dt2 / 20.0;
-  p_[0][1] += q * dt2 * dt2 / 8.0;
-  p_[0][2] += q * dt3 / 6.0;
-  p_[1][1] += q * dt3 / 3.0;
-  p_[1][2] += q * dt2 / 2.0;
-  p_[2][2] += q * dt;
-  p_[1][0] = p_[0][1];
-  p_[2][0] = p_[0][2];
-  p_[2][1] = p_[1][2];
-  p_[3][3] += config_.gyro_bias_walk * config_.gyro_bias_walk * dt;
+double QuadratureTracker::accel_noise_m_s2() const {
+  return std::sqrt(std::max(accel_var_, config_.accel_noise_m_s2 * config_.accel_noise_m_s2));
 }
 
-double QuadratureTracker::update(double innovation, const double h[4], double r) {
-  double ph[4];
-  for (int i = 0; i < 4; ++i) ph[i] = p_[i][0] * h[0] + p_[i][1] * h[1] + p_[i][2] * h[2] + p_[i][3] * h[3];
-  const double s = h[0] * ph[0] + h[1] * ph[1] + h[2] * ph[2] + h[3] * ph[3] + r;
+void QuadratureTracker::predict(double dt) {
+  if (dt <= 0) return;
+  // First-order rate response towards the target c:  w(t+dt) = c + (w - c) beta.
+  const double tau = config_.rate_time_constant_s;
+  const double beta = std::exp(-dt / tau);
+  const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
+  x_[kPsi] += f01 * x_[kW] + f02 * x_[kC];
+  x_[kW] = f11 * x_[kW] + f12 * x_[kC];
+  // P = F P F' + Q; F is the identity except rows psi and w.
+  for (int j = 0; j < kN; ++j) {
+    const double r0 = p_[0][j] + f01 * p_[1][j] + f02 * p_[2][j];
+    const double r1 = f11 * p_[1][j] + f12 * p_[2][j];
+    p_[0][j] = r0;
+    p_[1][j] = r1;
+  }
+  for (int i = 0; i < kN; ++i) {
+    const double c0 = p_[i][0] + f01 * p_[i][1] + f02 * p_[i][2];
+    const double c1 = f11 * p_[i][1] + f12 * p_[i][2];
+    p_[i][0] = c0;
+    p_[i][1] = c1;
+  }
+  // The target walks (a Wiener process of intensity sigma^2); through the first-order response
+  // it reaches w and psi as its first and second integrals / tau (dt << tau).
+  const double sigma = t_ < manoeuvre_until_ ? config_.target_walk_manoeuvre : config_.target_walk;
+  const double q = sigma * sigma;
+  const double dt2 = dt * dt, dt3 = dt2 * dt, it = 1.0 / tau;
+  p_[2][2] += q * dt;
+  p_[1][2] += q * dt2 / 2.0 * it;
+  p_[1][1] += q * dt3 / 3.0 * it * it;
+  p_[0][2] += q * dt3 / 6.0 * it;
+  p_[0][1] += q * dt2 * dt2 / 8.0 * it * it;
+  p_[0][0] += q * dt3 * dt2 / 20.0 * it * it;
+  p_[2][1] = p_[1][2];
+  p_[2][0] = p_[0][2];
+  p_[1][0] = p_[0][1];
+  p_[kB][kB] += config_.gyro_bias_walk * config_.gyro_bias_walk * dt;
+  p_[kD][kD] += config_.timing_walk * config_.timing_walk * dt;
+  p_[kE][kE] += config_.centripetal_walk * config_.centripetal_walk * dt;
+}
+
+double QuadratureTracker::update(double innovation, const double h[kN], double r, int frozen) {
+  double ph[kN];
+  double s = r;
+  for (int i = 0; i < kN; ++i) {
+    double v = 0;
+    for (int j = 0; j < kN; ++j) v += p_[i][j] * h[j];
+    ph[i] = v;
+    s += h[i] * v;
+  }
+  if (!(s > 0) || !std::isfinite(innovation)) {
+    count_event("numerical");
+    return 1e12;
+  }
   const double nis = innovation * innovation / s;
-  if (nis > config_.gate_sigma * config_.gate_sigma) return nis;  // caller treats it as an outlier
-  for (int i = 0; i < 4; ++i) x_[i] += ph[i] / s * innovation;
-  for (int i = 0; i < 4; ++i)
-    for (int j = i; j < 4; ++j) p_[i][j] = p_[j][i] = p_[i][j] - ph[i] * ph[j] / s;
+  if (nis > config_.gate_sigma * config_.gate_sigma) return nis;
+  // Gain; a frozen state is a "consider" parameter: its uncertainty is in s, it is not corrected,
+  // its cross-covariances are (P' = P - K v' - v K' + K s K', v = P h').
+  double k[kN];
+  for (int i = 0; i < kN; ++i) k[i] = i == frozen ? 0.0 : ph[i] / s;
+  for (int i = 0; i < kN; ++i) x_[i] += k[i] * innovation;
+  for (int i = 0; i < kN; ++i) {
+    for (int j = i; j < kN; ++j) {
+      p_[i][j] = p_[j][i] = p_[i][j] - k[i] * ph[j] - ph[i] * k[j] + k[i] * k[j] * s;
+    }
+  }
   return nis;
 }
 
 void QuadratureTracker::note_innovation(double nis, double t) {
-  nis_mean_ += 0.1 * (nis - nis_mean_);
+  // Clipped, so that one outlier cannot declare a manoeuvre by itself.
+  nis_mean_ += 0.1 * (std::min(nis, 9.0) - nis_mean_);
   if (nis_mean_ > config_.manoeuvre_nis) manoeuvre_until_ = t + config_.manoeuvre_hold_s;
 }
 
@@ -94,19 +127,153 @@ void QuadratureTracker::lose(const char* why) {
   acq_.clear();
 }
 
+void QuadratureTracker::reset_timing_offset(double range) {
+  // Keeps the heading: psi does not move, d starts at 0 with the model's new uncertainty.
+  x_[kD] = 0;
+  for (int i = 0; i < kN; ++i) p_[i][kD] = p_[kD][i] = 0;
+  p_[kD][kD] = range * range / 12.0 + config_.mag_latency_sd_s * config_.mag_latency_sd_s;
+  timing_range_at_reset_ = range;
+}
+
+void QuadratureTracker::rebase_phase(double phase, double age, double age_var) {
+  // psi = phase + w (age + d): psi and d start correlated, so that later samples at a constant
+  // rate cannot move d along the direction they do not see.
+  const double w = x_[kW];
+  const double noise = phase_noise_rad();
+  const double predicted = x_[kPsi] - w * (age + x_[kD]);
+  x_[kPsi] += wrap_pi(phase - predicted) - w * x_[kD];  // keeps the turn count of psi
+  x_[kD] = 0;
+  for (int i = 0; i < kN; ++i) p_[i][kD] = p_[kD][i] = p_[i][kPsi] = p_[kPsi][i] = 0;
+  p_[kD][kD] = age_var + config_.mag_latency_sd_s * config_.mag_latency_sd_s;
+  timing_range_at_reset_ = std::sqrt(12.0 * age_var);
+  p_[kPsi][kPsi] = noise * noise + w * w * p_[kD][kD];
+  p_[kPsi][kD] = p_[kD][kPsi] = w * p_[kD][kD];
+  timing_generation_ = timing_.generation();
+}
+
 bool QuadratureTracker::gyro_usable(const ImuInput& s) {
   const double range = s.gyro_range_rad_s > 0 ? s.gyro_range_rad_s : config_.gyro_range_rad_s;
   const double limit = range * (1.0 - config_.gyro_margin);
   if (s.gyro_clipped || std::abs(s.gyro_z_rad_s) >= limit) return false;
   if (running_ && state_ == State::Tracking) {
     // The tracked rate is beyond the range: a reading inside it cannot be true.
-    const double w = x_[1];
-    if (std::abs(w) > limit + 3.0 * std::sqrt(p_[1][1]) + 0.5) {
+    const double w = x_[kW];
+    if (std::abs(w) > limit + 3.0 * std::sqrt(p_[kW][kW]) + 0.5) {
       count_event(s.gyro_z_rad_s * w < 0 ? "gyro_inverted" : "gyro_implausible");
       return false;
     }
   }
   return true;
+}
+
+void QuadratureTracker::update_gyro(double t) {
+  if (!have_bias_) {
+    x_[kB] = x_[kW] - gyro_;
+    for (int i = 0; i < kN; ++i) p_[i][kB] = p_[kB][i] = p_[i][kW];
+    p_[kB][kB] = p_[kW][kW] + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
+    have_bias_ = true;
+  }
+  double h[kN] = {};
+  h[kW] = 1;
+  h[kB] = -1;
+  const double r = config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
+  const double innovation = gyro_ - (x_[kW] - x_[kB]);
+  double nis = update(innovation, h, r);
+  if (nis > config_.gate_sigma * config_.gate_sigma) {
+    // A gyro inside its range is not wrong (inversion is screened before): the rate moved faster
+    // than the model allowed. Widen the rate and its target by the surprise and take the reading.
+    count_event("gyro_jump");
+    const double add = innovation * innovation;
+    p_[kW][kW] += add;
+    p_[kC][kC] += add;
+    p_[kW][kC] += add;
+    p_[kC][kW] += add;
+    manoeuvre_until_ = t + config_.manoeuvre_hold_s;
+    nis = update(innovation, h, r);
+  }
+  note_innovation(std::min(nis, 9.0), t);
+}
+
+void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
+  const double z = centripetal_.project(s.accel_x, s.accel_y);
+  const double r = centripetal_.radius_m();
+  const double w = x_[kW];
+  double h[kN] = {};
+  h[kW] = 2.0 * r * w;
+  h[kE] = 1.0;
+  const double innovation = z - (r * w * w + x_[kE]);
+  double hph = 0;
+  for (int i = 0; i < kN; ++i)
+    for (int j = 0; j < kN; ++j) hph += h[i] * p_[i][j] * h[j];
+  const double noise = accel_noise_m_s2();
+  double nis = update(innovation, h, noise * noise);
+  if (nis > config_.gate_sigma * config_.gate_sigma) {
+    // Either an outlier (a knock) or the rate jumped. Two surprises in a row with the same sign:
+    // a jump; widen the rate and its target by the implied change and take the reading.
+    const int sign = innovation > 0 ? 1 : -1;
+    accel_surprises_ = (accel_surprise_sign_ == sign) ? accel_surprises_ + 1 : 1;
+    accel_surprise_sign_ = sign;
+    if (accel_surprises_ < 2 || std::abs(h[kW]) < 1e-6) {
+      count_event("accel_gated");
+      return;
+    }
+    count_event("accel_jump");
+    const double dw = innovation / h[kW];
+    const double add = dw * dw;
+    p_[kW][kW] += add;
+    p_[kC][kC] += add;
+    p_[kW][kC] += add;
+    p_[kC][kW] += add;
+    manoeuvre_until_ = t + config_.manoeuvre_hold_s;
+    nis = update(innovation, h, noise * noise);
+  }
+  accel_surprises_ = 0;
+  // Innovation variance minus the state's share estimates the measurement noise.
+  accel_var_ += 0.002 * (std::max(innovation * innovation - hph, 0.0) - accel_var_);
+  note_innovation(nis, t);
+}
+
+void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Estimate& when) {
+  if (timing_.generation() != timing_generation_) {
+    // The timing model (re)started: its instants moved; take the heading from this sample.
+    rebase_phase(phase, when.age_s, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);
+    count_event("timing_rebase");
+    return;
+  }
+  // d, the offset of the true instant from the timing model's centre, is a constant only while
+  // that model stands still; when its range narrows, d starts again (at 0, with the new range).
+  const double range = when.from_grid ? when.range_s : 0.0;
+  if (range < 0.8 * timing_range_at_reset_) reset_timing_offset(range);
+  const bool stable = range > 0.95 * timing_range_at_reset_;
+  const double lag = when.age_s + x_[kD];
+  const double w = x_[kW];
+  // psi(t - lag) = psi - w lag + (dw/dt) lag^2 / 2, dw/dt = (c - w) / tau.
+  const double k = 0.5 * lag * lag / config_.rate_time_constant_s;
+  double h[kN] = {};
+  h[kPsi] = 1;
+  h[kW] = -lag - k;
+  h[kC] = k;
+  h[kD] = -w;
+  const double predicted = x_[kPsi] - lag * w + k * (x_[kC] - w);
+  const double innovation = wrap_pi(phase - predicted);
+  const double noise = phase_noise_rad();
+  // The grid's jitter (or, without a grid, the whole interval) is noise of each sample.
+  const double per_sample = when.from_grid ? timing_.jitter_s() * timing_.jitter_s() / 3.0 : when.var_s2;
+  // The timing offset is learnt only while the gyro carries the phase between samples (then a
+  // rate change separates it from a heading offset); otherwise it is held.
+  const double nis = update(innovation, h, noise * noise + w * w * per_sample, saturated_ || !stable ? kD : -1);
+  if (nis > config_.gate_sigma * config_.gate_sigma) {
+    count_event("mag_gated");
+    if (++outliers_ > config_.max_outliers) lose("lock_lost");
+    return;
+  }
+  outliers_ = 0;
+  note_innovation(nis, t);
+  if (state_ != State::Tracking && ++good_updates_ >= config_.lock_updates) {
+    state_ = State::Tracking;
+    north_.reset();
+    count_event("locked");
+  }
 }
 
 void QuadratureTracker::add_screened(const ImuInput& s) {
@@ -124,58 +291,37 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   gyro_ = s.gyro_z_rad_s;
   const bool usable = gyro_usable(s);
   saturated_ = !usable;
-  if (running_ && usable && s.gyro_fresh) {
-    const double h[4] = {0, 1, 0, -1};
-    if (!have_bias_) {
-      x_[3] = x_[1] - gyro_;
-      p_[3][3] = p_[1][1] + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
-      for (int i = 0; i < 3; ++i) p_[i][3] = p_[3][i] = 0;
-      have_bias_ = true;
+  if (usable && s.gyro_fresh && config_.use_centripetal && s.accel_fresh) {
+    const double w = gyro_ + (have_bias_ ? x_[kB] : 0.0);
+    const double lim = 0.98 * config_.accel_range_m_s2;
+    if (std::abs(w) > hz_to_rad_s(config_.min_spin_hz) && std::abs(s.accel_x) < lim && std::abs(s.accel_y) < lim) {
+      centripetal_.learn(w, s.accel_x, s.accel_y);
     }
-    const double nis = update(gyro_ - (x_[1] - x_[3]), h, config_.gyro_noise_rad_s * config_.gyro_noise_rad_s);
-    if (nis > config_.gate_sigma * config_.gate_sigma) {
-      count_event("gyro_gated");
-    } else {
-      note_innovation(nis, t);
-    }
+  }
+  if (running_ && usable && s.gyro_fresh) update_gyro(t);
+  if (running_ && config_.use_centripetal && s.accel_fresh && centripetal_.valid()) {
+    const double lim = 0.98 * config_.accel_range_m_s2;
+    if (std::abs(s.accel_x) < lim && std::abs(s.accel_y) < lim) update_centripetal(s, t);
   }
 
   if (!s.mag_fresh) return;
   if (running_ && t - last_mag_t_ > config_.gap_s) lose("mag_gap");
   last_mag_t_ = t;
-  if (!running_ || std::abs(x_[1]) > hz_to_rad_s(config_.min_spin_hz)) iron_.add(s.mag_x, s.mag_y);
+  if (!running_ || std::abs(x_[kW]) > hz_to_rad_s(config_.min_spin_hz)) iron_.add(s.mag_x, s.mag_y);
   if (!iron_.valid()) return;
   double ux = 0, uy = 0;
   iron_.apply(s.mag_x, s.mag_y, ux, uy);
   const double radial = std::hypot(ux, uy) - 1.0;
   const double phase = std::atan2(-uy, ux);
   if (!running_) {
-    acquire(t, phase, when.age_s);
+    acquire(t, phase, when.age_s, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);
     return;
   }
-  const double tau = when.age_s;
-  const double h[4] = {1, -tau, 0.5 * tau * tau, 0};
-  const double predicted = x_[0] - tau * x_[1] + 0.5 * tau * tau * x_[2];
-  const double innovation = wrap_pi(phase - predicted);
-  const double noise = phase_noise_rad();
-  const double r = noise * noise + x_[1] * x_[1] * when.var_s2;
-  const double nis = update(innovation, h, r);
-  if (nis > config_.gate_sigma * config_.gate_sigma) {
-    count_event("mag_gated");
-    if (++outliers_ > config_.max_outliers) lose("lock_lost");
-    return;
-  }
-  outliers_ = 0;
   radial_var_ += 0.01 * (radial * radial - radial_var_);
-  note_innovation(nis, t);
-  if (state_ != State::Tracking && ++good_updates_ >= config_.lock_updates) {
-    state_ = State::Tracking;
-    north_.reset();
-    count_event("locked");
-  }
+  update_mag(t, phase, when);
 }
 
-void QuadratureTracker::acquire(double t, double phase, double age) {
+void QuadratureTracker::acquire(double t, double phase, double age, double age_var) {
   acq_.push_back({t - age, phase});
   while (acq_.size() > 6) acq_.pop_front();
   if (acq_.size() < 5) return;
@@ -193,12 +339,13 @@ void QuadratureTracker::acquire(double t, double phase, double age) {
   const double spread = rates.back() - rates.front();
   double w = rates[rates.size() / 2];
   if (spread > 0.5 * kTwoPi) return;  // not yet consistent (the calibration may still be settling)
-  const double alias = kTwoPi / (dt_sum / static_cast<double>(rates.size()));  // rate of one extra turn per sample
+  const double mean_dt = dt_sum / static_cast<double>(rates.size());
+  const double alias = kTwoPi / mean_dt;  // one extra turn per sample
 
   // The gyro resolves aliasing: a usable reading picks the nearest alias, a clipped one a lower bound.
   const double range = config_.gyro_range_rad_s * (1.0 - config_.gyro_margin);
   if (!saturated_) {
-    const double wg = gyro_ + (have_bias_ ? x_[3] : 0.0);
+    const double wg = gyro_ + (have_bias_ ? x_[kB] : 0.0);
     const double n = std::round((wg - w) / alias);
     if (std::abs(w + n * alias - wg) < 3.0) {
       w += n * alias;
@@ -213,21 +360,28 @@ void QuadratureTracker::acquire(double t, double phase, double age) {
   const double noise = phase_noise_rad();
   running_ = true;
   state_ = State::Initialising;
-  x_[0] = acq_.back().phase + w * (t - acq_.back().t);
-  x_[1] = w;
-  x_[2] = 0;
+  const double keep_b = x_[kB], keep_bvar = p_[kB][kB];
+  for (auto& v : x_) v = 0;
   for (auto& row : p_)
     for (auto& v : row) v = 0;
-  p_[0][0] = noise * noise + w * w * 1e-5;
-  p_[1][1] = std::pow(std::max(spread, 2.0 * noise / (dt_sum / static_cast<double>(rates.size()))), 2);
-  p_[2][2] = 25.0;
-  p_[3][3] = have_bias_ ? std::max(p_[3][3], 1e-4) : 1.0;
+  x_[kW] = w;
+  x_[kC] = w;
+  p_[kW][kW] = std::pow(std::max(spread, 2.0 * noise / mean_dt), 2);
+  p_[kC][kC] = p_[kW][kW] + 1.0;
+  p_[kW][kC] = p_[kC][kW] = p_[kW][kW];
   if (!saturated_) {
-    x_[3] = w - gyro_;
+    x_[kB] = w - gyro_;
     have_bias_ = true;
-    p_[3][3] = p_[1][1] + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
-    p_[1][3] = p_[3][1] = p_[1][1];  // b = w - gyro: fully correlated with the rate
+    p_[kB][kB] = p_[kW][kW] + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
+    p_[kW][kB] = p_[kB][kW] = p_[kW][kW];  // b = w - gyro: correlated with the rate
+    p_[kC][kB] = p_[kB][kC] = p_[kW][kW];
+  } else {
+    x_[kB] = keep_b;
+    p_[kB][kB] = have_bias_ ? std::max(keep_bvar, 1e-4) : 1.0;
   }
+  x_[kPsi] = acq_.back().phase + w * (t - acq_.back().t);
+  rebase_phase(phase, age, age_var);
+  p_[kE][kE] = 0.25;
   good_updates_ = 0;
   outliers_ = 0;
   nis_mean_ = 1.0;
@@ -241,31 +395,36 @@ RateOutput QuadratureTracker::tick(std::int64_t t_ns) {
   out.t_ns = t_ns;
   out.method = Method::Own;
   out.gyro_saturated = saturated_;
-  out.gyro_bias_rad_s = x_[3];
+  out.gyro_bias_rad_s = x_[kB];
   const double t = have_t0_ ? ns_to_s(t_ns - t0_ns_) : 0.0;
   if (running_ && (t - last_mag_t_ > config_.gap_s || t - last_imu_t_ > config_.gap_s)) {
     lose(t - last_imu_t_ > config_.gap_s ? "imu_gap" : "mag_gap");
   }
   if (!running_) {
     out.state = state_;
-    out.rate_rad_s = saturated_ ? 0.0 : gyro_ + (have_bias_ ? x_[3] : 0.0);
-    out.rate_variance = saturated_ ? 1e6 : p_[3][3] + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
+    // Not locked: the gyro if it can be trusted, else the last tracked rate (with a variance that
+    // says how little that is worth).
+    if (!saturated_) {
+      out.rate_rad_s = gyro_ + (have_bias_ ? x_[kB] : 0.0);
+      out.rate_variance = p_[kB][kB] + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
+    } else {
+      out.rate_rad_s = x_[kW];
+      out.rate_variance = p_[kW][kW] + 100.0;
+    }
     out.heading_variance = kPi * kPi;
     out.revolution = north_.count();
     return out;
   }
+  // Extrapolate to the tick (the prediction step on a copy; the filter is not touched).
   const double dt = t - t_;
-  const double h = 0.5 * dt * dt;
-  const double psi = x_[0] + dt * x_[1] + h * x_[2];
-  const double w = x_[1] + dt * x_[2];
-  double var_psi = p_[0][0] + 2 * dt * p_[0][1] + 2 * h * p_[0][2] + dt * dt * p_[1][1] + 2 * dt * h * p_[1][2] +
-                   h * h * p_[2][2];
-  double var_w = p_[1][1] + 2 * dt * p_[1][2] + dt * dt * p_[2][2];
-  if (dt > 0) {
-    const double q = t_ < manoeuvre_until_ ? config_.jerk_psd_manoeuvre : config_.jerk_psd;
-    var_psi += q * std::pow(dt, 5) / 20.0;
-    var_w += q * std::pow(dt, 3) / 3.0;
-  }
+  const double tau = config_.rate_time_constant_s;
+  const double beta = std::exp(-dt / tau);
+  const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
+  const double psi = x_[kPsi] + f01 * x_[kW] + f02 * x_[kC];
+  const double w = f11 * x_[kW] + f12 * x_[kC];
+  const double var_psi = p_[0][0] + f01 * f01 * p_[1][1] + f02 * f02 * p_[2][2] + 2 * f01 * p_[0][1] +
+                         2 * f02 * p_[0][2] + 2 * f01 * f02 * p_[1][2];
+  const double var_w = f11 * f11 * p_[1][1] + f12 * f12 * p_[2][2] + 2 * f11 * f12 * p_[1][2];
   out.state = state_;
   out.rate_rad_s = w;
   out.rate_variance = var_w;

@@ -80,7 +80,11 @@ SyntheticRun generate(const SyntheticConfig& c) {
     out[2] = c.field_v_g + c.mag_noise_g * gauss(rng);
   };
   const double mag_period = 1.0 / (c.mag_hz * (1.0 + c.mag_clock_ppm * 1e-6));
-  double next_mag_t = c.mag_phase_s;
+  std::int64_t grid_k = 0;
+  auto grid_instant = [&](std::int64_t k) {
+    return c.mag_phase_s + static_cast<double>(k) * mag_period + c.mag_jitter_s * uni(rng);
+  };
+  double next_mag_t = grid_instant(0);
   double mag[3] = {0, 0, 0};
   bool have_mag = false;
   std::int64_t mag_index = -1, reported_index = -1;
@@ -90,13 +94,13 @@ SyntheticRun generate(const SyntheticConfig& c) {
     double t = static_cast<double>(k) * imu_period;
     if (c.imu_jitter_s > 0) t += c.imu_jitter_s * uni(rng);
     if (t >= c.duration_s) break;
-    while (next_mag_t <= t) {
+    while (next_mag_t + c.mag_latency_s <= t) {
       if (!inside(c.mag_gaps, next_mag_t)) {
         mag_reading(next_mag_t, mag);
         have_mag = true;
         ++mag_index;
       }
-      next_mag_t += mag_period;
+      next_mag_t = grid_instant(++grid_k);
     }
     if (inside(c.imu_gaps, t)) continue;
     ImuInput s;
@@ -113,6 +117,21 @@ SyntheticRun generate(const SyntheticConfig& c) {
     s.gyro_z_rad_s = g;
     s.gyro_clipped = !c.gyro_wraps && std::abs(g) >= c.gyro_range_rad_s * 0.99;
     s.gyro_range_rad_s = c.gyro_range_rad_s;
+    // Accelerometer: centripetal (-w^2 r), tangential (dw/dt x r), gravity leaking through the
+    // spin-axis tilt (fixed in the world, so it turns at the spin rate in the body), bias, noise.
+    {
+      const double wd = (run.truth.rate_at(t + 1e-3) - run.truth.rate_at(t - 1e-3)) / 2e-3;
+      const double psi_t = psi_at(t);
+      const double gt = 9.80665 * c.tilt_rad;
+      double ax = -w_true * w_true * c.imu_offset_x_m - wd * c.imu_offset_y_m + gt * std::cos(psi_t) +
+                  c.accel_bias_x_m_s2 + c.accel_noise_m_s2 * gauss(rng);
+      double ay = -w_true * w_true * c.imu_offset_y_m + wd * c.imu_offset_x_m - gt * std::sin(psi_t) +
+                  c.accel_bias_y_m_s2 + c.accel_noise_m_s2 * gauss(rng);
+      s.accel_x = std::clamp(ax, -c.accel_range_m_s2, c.accel_range_m_s2);
+      s.accel_y = std::clamp(ay, -c.accel_range_m_s2, c.accel_range_m_s2);
+      s.accel_z = -9.80665 + c.accel_noise_m_s2 * gauss(rng);
+      s.accel_fresh = true;
+    }
     s.mag_x = mag[0];
     s.mag_y = mag[1];
     s.mag_z = mag[2];

@@ -38,6 +38,13 @@ struct SyntheticConfig {
   bool gyro_wraps = false;        // beyond range: wraps to the other sign instead of clipping
   double gyro_noise_rad_s = 0.003;  // per sample, 1 sigma
   double gyro_bias_rad_s = 0.01;
+  double mag_latency_s = 0.0;     // measurement -> delivered
+  double mag_jitter_s = 0.0;      // uniform +- jitter of magnetometer instants around their grid
+  double imu_offset_x_m = 0.03, imu_offset_y_m = 0.01;  // IMU position from the spin axis
+  double accel_noise_m_s2 = 0.04;
+  double accel_bias_x_m_s2 = 0.05, accel_bias_y_m_s2 = -0.03;
+  double tilt_rad = 0.0035;       // spin-axis tilt: gravity leaks into the body x/y accelerometer
+  double accel_range_m_s2 = 156.9;
   std::vector<std::pair<double, double>> imu_gaps;   // [t0, t1): no IMU samples at all
   std::vector<std::pair<double, double>> mag_gaps;   // [t0, t1): magnetometer delivers nothing new
   std::uint32_t seed = 1;

@@ -6,7 +6,7 @@
 //
 // The magnetometer samples on its own clock: its instants form a regular grid d + (i - i0) T,
 // T close to 1 / mag rate but off by the sensor's clock error. Every fresh flag says one grid
-// instant lies in (t_prev, t]: two linear constraints on (T, d). The estimator keeps the exact
+// instant lies in (t_prev - jitter, t + jitter]: two linear constraints on (T, d). The estimator keeps the exact
 // feasible set of (T, d) (a convex polygon, clipped by each new pair of half-planes, as in
 // set-membership estimation), and reports for the newest sample the range of instants the
 // polygon allows: the centre as the estimate, variance range^2 / 12. Over time the constraints
@@ -28,6 +28,7 @@ struct MagTimingConfig {
   double period_span = 0.02;    // initial period range: guess * (1 +- period_span)
   double dense_fraction = 0.9;  // fresh in more than this fraction of messages: dense (fallback)
   double max_history_s = 600;   // restart the polygon after this long (slow clock drift)
+  double jitter_s = 150e-6;     // the sensor's instants may stray this far from the grid (scheduling)
 };
 
 class MagTiming {
@@ -36,6 +37,8 @@ class MagTiming {
     double age_s = 0;     // t - measurement instant, >= 0
     double var_s2 = 0;
     bool from_grid = false;
+    double range_s = 0;   // width of the feasible range of the instant (grid), or the interval
+    double shift_s = 0;   // how far the grid estimate moved since the previous event
   };
   explicit MagTiming(const MagTimingConfig& config = {});
   // Every accepted IMU sample in time order (t in s from any origin; keep it small for precision).
@@ -44,6 +47,9 @@ class MagTiming {
   std::uint64_t restarts() const { return restarts_; }
   double period_s() const;
   bool locked() const { return !poly_.empty(); }
+  // Incremented whenever the grid estimate starts or restarts (its centre may jump).
+  std::uint64_t generation() const { return generation_; }
+  double jitter_s() const { return config_.jitter_s; }
 
  private:
   struct Event {
@@ -69,6 +75,9 @@ class MagTiming {
   double start_t_ = 0;
   std::vector<Vertex> poly_, scratch_;
   std::uint64_t restarts_ = 0;
+  std::uint64_t generation_ = 0;
+  bool have_centre_ = false;
+  double last_centre_ = 0;
 };
 
 }  // namespace flydar::rate

@@ -4,28 +4,44 @@
 // Where the paper's EKF (paper_ekf.hpp) feeds one magnetometer axis into a linear-prediction
 // model, this estimator uses the two horizontal axes as the quadrature pair they are: after an
 // online hard/soft-iron calibration (iron_calibration.hpp) the phase of (m_x, m_y) IS the heading
-// from magnetic north. It tracks that phase with a Kalman filter on
-//     x = [psi (unwrapped heading), w (rate), a (rate derivative), b (gyro bias = w - gyro)]
-// with a white-jerk process model (Bar-Shalom, Li, Kirubarajan, "Estimation with Applications to
-// Tracking and Navigation", 2001, sec. 6.3: the discrete Wiener process acceleration model, here
-// one order higher) and two measurements:
-//   - the magnetometer phase, at the sample's own instant t_m = t - age (mag_timing.hpp); its
-//     variance adds w^2 var(age) to the phase noise (estimated online from the calibrated
-//     circle's radial scatter), and its innovation is wrapped to (-pi, pi];
-//   - the gyro z, h = w - b, whenever the gyro can be trusted: not clipped, below its range by a
-//     margin, and consistent with the tracked rate (a reading below the range while the tracked
-//     rate is beyond it is an inverting part, ICM-206xx style: counted "gyro_inverted").
-// Steady state and manoeuvres: the jerk noise is small while the normalised innovations agree
-// with the model and raised (for manoeuvre_hold_s) when their running mean says the rate is
-// changing faster than the model allows (a standard adaptive-noise manoeuvre detector, ibid.
-// sec. 11.2).
-// Acquisition from nothing (and after a 1 s IMU or magnetometer gap): wait for a valid iron fit,
-// estimate the rate from a few consecutive phase increments (the gyro sign and, when clipped,
-// the gyro range resolve aliasing), start the filter there, declare "tracking" after lock_updates
+// from magnetic north. A Kalman filter tracks
+//   x = [psi  unwrapped heading, rad
+//        w    rate, rad/s
+//        c    the rate it is heading for, rad/s
+//        b    gyro bias (true rate - gyro z), rad/s
+//        d    magnetometer timing offset, s (what the sample-instant model cannot know)
+//        e    centripetal measurement offset, m/s^2]
+// The rate follows its target through first-order dynamics, dw/dt = (c - w) / tau (a rotor
+// answers throttle that way; tau = rate_time_constant_s) and the target is a random walk (the
+// pilot, the rig's staircase): after a step of the target the filter predicts the exponential
+// approach instead of overshooting and ringing as a rate + rate-derivative model does.
+// Measurements, each with an innovation gate:
+//   - magnetometer phase, at its own instant t - age - d: age from the set-membership sample-
+//     instant model (mag_timing.hpp) with the grid's jitter as white noise, and d the part common
+//     to all samples (the grid's remaining ambiguity, the sensor's latency), observable whenever
+//     the rate changes; phase noise estimated online from the calibrated circle's radial scatter;
+//     innovation wrapped to (-pi, pi];
+//   - gyro z, h = w - b, whenever the gyro can be trusted: not clipped, inside its range by a
+//     margin, and consistent with the tracked rate (a reading inside the range while the tracked
+//     rate is beyond it comes from an inverting part, ICM-206xx style: counted "gyro_inverted");
+//     a trusted reading far from the prediction means the rate jumped: the rate's uncertainty is
+//     widened by the surprise and the reading taken ("gyro_jump");
+//   - centripetal acceleration, h = |r| w^2 + e (centripetal.hpp), once its geometry has been
+//     calibrated against the trusted gyro: a direct rate measurement at the IMU rate that the
+//     gyro's range does not limit; two surprises in a row of the same sign are a rate jump
+//     ("accel_jump", handled as the gyro's), a single one an outlier ("accel_gated").
+// Manoeuvres: the target's walk is small while the normalised innovations agree with the model
+// and raised for manoeuvre_hold_s when their running mean says the target jumped (adaptive
+// process noise, Bar-Shalom, Li, Kirubarajan, "Estimation with Applications to Tracking and
+// Navigation", 2001, sec. 11.2).
+// Acquisition from nothing (and after a gap_s IMU or magnetometer gap): wait for a valid iron fit,
+// estimate the rate from a few consecutive phase increments (the gyro, or its clipping sign and
+// range, resolves aliasing), start the filter there, declare "tracking" after lock_updates
 // consistent magnetometer updates. Persistent innovation outliers mean lock was lost: re-acquire.
 #include <cstdint>
 #include <deque>
 
+#include "flydar/rate_estimator/centripetal.hpp"
 #include "flydar/rate_estimator/estimator.hpp"
 #include "flydar/rate_estimator/iron_calibration.hpp"
 #include "flydar/rate_estimator/mag_timing.hpp"
@@ -36,24 +52,33 @@ namespace flydar::rate {
 struct QuadratureTrackerConfig {
   double gyro_range_rad_s = 34.906585;  // when the sample does not say (+-2000 deg/s)
   double gyro_margin = 0.02;            // gyro within this fraction of its range: not used
-  double gyro_noise_rad_s = 0.01;       // gyro z noise per sample, 1 sigma
+  double gyro_noise_rad_s = 0.005;      // gyro z noise per sample, 1 sigma
   double gyro_bias_walk = 2e-3;         // gyro bias random walk, rad/s/sqrt(s)
-  double jerk_psd = 0.05;               // steady-state jerk noise, rad^2/s^5
-  double jerk_psd_manoeuvre = 5e3;      // while a manoeuvre is detected
-  double manoeuvre_nis = 3.0;           // running mean of normalised innovations above this: manoeuvre
-  double manoeuvre_hold_s = 0.25;
+  double rate_time_constant_s = 0.5;    // first-order response of the rate to its target
+  double target_walk = 0.3;             // steady random walk of the target rate, rad/s/sqrt(s)
+  double target_walk_manoeuvre = 10.0;  // ... while a manoeuvre is detected
+  double manoeuvre_nis = 2.0;           // running mean of normalised innovations above this: manoeuvre
+  double manoeuvre_hold_s = 0.1;
   double phase_noise_floor_rad = 0.002; // lower bound of the per-sample phase noise
+  double timing_walk = 1e-5;            // random walk of the magnetometer timing offset, s/sqrt(s)
+  double mag_latency_sd_s = 0.5e-3;     // unknown measurement-to-delivery latency of the magnetometer, 1 sigma
+  bool use_centripetal = true;          // use the accelerometer's centripetal acceleration
+  double accel_range_m_s2 = 156.9;      // +-16 g: readings near it are not used
+  double accel_noise_m_s2 = 0.03;       // lower bound of the centripetal measurement noise
+  double centripetal_walk = 0.01;       // random walk of its offset e, m/s^2/sqrt(s)
   double gate_sigma = 6.0;              // innovations beyond this are outliers
-  int max_outliers = 8;                 // consecutive outliers: lock lost
+  int max_outliers = 8;                 // consecutive magnetometer outliers: lock lost
   int lock_updates = 25;                // consistent magnetometer updates before "tracking"
   double gap_s = 1.0;                   // no IMU or magnetometer for this long: lost
-  double min_spin_hz = 1.0;             // the iron calibration learns only above this rate
+  double min_spin_hz = 1.0;             // the calibrations learn only above this rate
   IronCalibrationConfig iron;
   MagTimingConfig timing;
+  CentripetalConfig centripetal;
 };
 
 class QuadratureTracker final : public Estimator {
  public:
+  static constexpr int kN = 6;
   explicit QuadratureTracker(const QuadratureTrackerConfig& config = {});
   Method method() const override { return Method::Own; }
   RateOutput tick(std::int64_t t_ns) override;
@@ -61,26 +86,37 @@ class QuadratureTracker final : public Estimator {
 
   const IronCalibration& iron() const { return iron_; }
   const MagTiming& timing() const { return timing_; }
+  const CentripetalModel& centripetal() const { return centripetal_; }
   double phase_noise_rad() const;
-  // Diagnostics: running mean of normalised innovations; whether the jerk noise is raised.
+  double accel_noise_m_s2() const;
+  // Diagnostics.
   double nis_mean() const { return nis_mean_; }
   bool manoeuvring() const { return t_ < manoeuvre_until_; }
+  double state(int i) const { return x_[i]; }
+  double covariance(int i, int j) const { return p_[i][j]; }
 
  protected:
   void add_screened(const ImuInput& s) override;
 
  private:
   void predict(double dt);
-  // Scalar measurement update: z - h(x) = innovation, H (4), variance r. Returns NIS.
-  double update(double innovation, const double h[4], double r);
-  void acquire(double t, double phase, double age);
+  // Scalar update: innovation z - h(x), measurement row h, variance r; state `frozen` (if >= 0)
+  // is not corrected. Returns the NIS; beyond the gate nothing is changed.
+  double update(double innovation, const double h[kN], double r, int frozen = -1);
+  void acquire(double t, double phase, double age, double age_var);
   void lose(const char* why);
   bool gyro_usable(const ImuInput& s);
   void note_innovation(double nis, double t);
+  void update_gyro(double t);
+  void update_centripetal(const ImuInput& s, double t);
+  void update_mag(double t, double phase, const MagTiming::Estimate& when);
+  void rebase_phase(double phase, double age, double age_var);
+  void reset_timing_offset(double range);
 
   QuadratureTrackerConfig config_;
   IronCalibration iron_;
   MagTiming timing_;
+  CentripetalModel centripetal_;
   NorthCrossings north_;
 
   bool have_t0_ = false;
@@ -90,20 +126,23 @@ class QuadratureTracker final : public Estimator {
   double last_imu_t_ = -1e9;
   bool saturated_ = false;
   double gyro_ = 0;
+  std::uint64_t timing_generation_ = 0;
+  double timing_range_at_reset_ = 0;
 
-  // Filter.
   bool running_ = false;
   State state_ = State::Initialising;
-  double x_[4] = {0, 0, 0, 0};
-  double p_[4][4] = {};
+  double x_[kN] = {};
+  double p_[kN][kN] = {};
   int good_updates_ = 0;
   int outliers_ = 0;
   double nis_mean_ = 1.0;
   double manoeuvre_until_ = -1.0;
   double radial_var_ = 0.0;      // running variance of |u| - 1 (phase noise estimate)
+  double accel_var_ = 0.0;       // running variance of the centripetal measurement
   bool have_bias_ = false;
+  int accel_surprises_ = 0;
+  int accel_surprise_sign_ = 0;
 
-  // Acquisition: recent (instant, phase) pairs.
   struct PhaseSample {
     double t, phase;
   };

@@ -15,7 +15,9 @@ struct ImuInput {
   std::int64_t t_ns = 0;          // IMU sample instant, host clock
   double gyro_z_rad_s = 0;        // body FRD z
   double mag_x = 0, mag_y = 0, mag_z = 0;  // gauss, body FRD: the latest magnetometer reading
+  double accel_x = 0, accel_y = 0, accel_z = 0;  // specific force, m/s^2, body FRD
   bool gyro_fresh = true;
+  bool accel_fresh = false;
   bool mag_fresh = false;         // a new magnetometer reading since the previous sample, measured
                                   // at an unknown instant within (previous t_ns, t_ns]
   bool gyro_clipped = false;      // the gateway's clipping flag for z
