@@ -13,5 +13,6 @@ flydar_add_library(flydar_rate_synthetic
   PUBLIC_DEPS flydar_rate_estimator_core)
 
 flydar_add_gtest(rate_estimator_core
-  SOURCES src/mag_timing_test.cpp
+  SOURCES src/mag_timing_test.cpp src/quadrature_tracker_test.cpp src/paper_ekf_test.cpp src/iron_calibration_test.cpp
+          src/tick_driver_test.cpp
   DEPS flydar_rate_estimator_core flydar_rate_synthetic)

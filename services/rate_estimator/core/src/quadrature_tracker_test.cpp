@@ -1,0 +1,183 @@
+#include "flydar/rate_estimator/quadrature_tracker.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "run_helpers.hpp"
+
+using namespace flydar;
+using namespace flydar::rate;
+using namespace flydar::rate::testing;
+
+namespace {
+std::uint64_t event(const Estimator& e, const char* name) {
+  auto it = e.events().find(name);
+  return it == e.events().end() ? 0 : it->second;
+}
+std::uint64_t rejection(const Estimator& e, const char* name) {
+  auto it = e.rejections().find(name);
+  return it == e.rejections().end() ? 0 : it->second;
+}
+}  // namespace
+
+TEST(QuadratureTracker, LocksFromNothingOnAConstantSaturatedSpin) {
+  SyntheticConfig c;
+  c.command = {{0.0, 8.0}};  // beyond the gyro's range from the first sample: no gyro help at all
+  c.duration_s = 20;
+  c.hard_x_g = 0.06;
+  c.hard_y_g = -0.04;
+  const auto run = generate(c);
+  QuadratureTracker est;
+  const auto r = run_estimator(est, run, 200, 5.0);
+  EXPECT_GE(r.first_tracking_s, 0.0);
+  EXPECT_LT(r.first_tracking_s, 3.0);
+  EXPECT_EQ(r.tracking_fraction, 1.0);
+  EXPECT_LT(r.rms_rate_hz, 0.01);
+  EXPECT_LT(r.rms_heading_deg, 2.0);
+  EXPECT_EQ(event(est, "lock_lost"), 0u);
+}
+
+TEST(QuadratureTracker, TracksAStaircaseThroughSaturation) {
+  auto c = staircase();
+  c.hard_x_g = 0.05;
+  c.soft_xx = 1.05;
+  c.soft_xy = 0.03;
+  c.soft_yy = 0.96;
+  const auto run = generate(c);
+  QuadratureTracker est;
+  const auto r = run_estimator(est, run, 200, 2.0);
+  EXPECT_EQ(r.tracking_fraction, 1.0);
+  EXPECT_LT(r.rms_rate_hz, 0.005);   // including every step
+  EXPECT_LT(r.max_rate_hz, 0.1);
+  EXPECT_LT(r.rms_heading_deg, 2.0);
+  EXPECT_GT(est.centripetal().radius_m(), 0.025);  // learnt the IMU's 3.2 cm offset from the spin axis
+  EXPECT_LT(est.centripetal().radius_m(), 0.038);
+}
+
+TEST(QuadratureTracker, WithoutTheAccelerometerItStillTracksOnTheMagnetometerAlone) {
+  const auto run = generate(staircase());
+  QuadratureTrackerConfig cfg;
+  cfg.use_centripetal = false;
+  QuadratureTracker est(cfg);
+  const auto r = run_estimator(est, run, 200, 2.0);
+  EXPECT_EQ(r.tracking_fraction, 1.0);
+  EXPECT_LT(r.rms_rate_hz, 0.05);
+}
+
+TEST(QuadratureTracker, DetectsAnInvertingGyroAndIgnoresIt) {
+  auto c = staircase();
+  c.gyro_wraps = true;  // beyond range the reading flips sign (and nothing says it clipped)
+  const auto run = generate(c);
+  QuadratureTracker est;
+  const auto r = run_estimator(est, run, 200, 2.0);
+  EXPECT_GT(event(est, "gyro_inverted"), 100u);
+  EXPECT_EQ(r.tracking_fraction, 1.0);
+  EXPECT_LT(r.rms_rate_hz, 0.01);
+}
+
+TEST(QuadratureTracker, RelocksAfterImuAndMagnetometerGaps) {
+  SyntheticConfig c;
+  c.command = {{0.0, 4.0}, {6.0, 7.5}};
+  c.duration_s = 30;
+  c.imu_gaps = {{12.0, 13.5}};
+  c.mag_gaps = {{20.0, 21.6}};
+  const auto run = generate(c);
+  QuadratureTracker est;
+  const auto r = run_estimator(est, run);
+  EXPECT_GE(event(est, "imu_gap"), 1u);
+  EXPECT_GE(event(est, "mag_gap"), 1u);
+  EXPECT_GE(event(est, "acquired"), 3u);
+  // Lost during the gaps, tracking again within two seconds of each.
+  bool lost_in_imu_gap = false, lost_in_mag_gap = false;
+  for (const auto& o : r.ticks) {
+    const double t = ns_to_s(o.t_ns);
+    if (t > 13.0 && t < 13.5) lost_in_imu_gap |= o.state == State::Lost;
+    if (t > 21.0 && t < 21.6) lost_in_mag_gap |= o.state == State::Lost;
+    if ((t > 15.5 && t < 20.0) || t > 23.6) {
+      ASSERT_EQ(o.state, State::Tracking) << "at " << t;
+      ASSERT_NEAR(rad_s_to_hz(o.rate_rad_s), rad_s_to_hz(run.truth.rate_at(t)), 0.05) << "at " << t;
+    }
+  }
+  EXPECT_TRUE(lost_in_imu_gap);
+  EXPECT_TRUE(lost_in_mag_gap);
+}
+
+TEST(QuadratureTracker, SurvivesBadInputWithCounters) {
+  SyntheticConfig c;
+  c.command = {{0.0, 7.0}};
+  c.duration_s = 20;
+  const auto run = generate(c);
+  QuadratureTracker est;
+  int k = 0;
+  const auto r = run_estimator(est, run, 200, 5.0, 1e9, [&](ImuInput& s) {
+    ++k;
+    if (k % 500 == 0) s.gyro_z_rad_s = std::numeric_limits<double>::quiet_NaN();
+    if (k % 700 == 0 && s.mag_fresh) s.mag_y = std::numeric_limits<double>::infinity();
+    if (k % 900 == 0) s.t_ns -= 6'000'000;  // 6 ms back: before the previous sample
+  });
+  EXPECT_GT(rejection(est, "non_finite"), 5u);
+  EXPECT_GT(rejection(est, "out_of_order"), 3u);
+  EXPECT_GT(rejection(est, "mag_non_finite"), 0u);
+  EXPECT_EQ(r.tracking_fraction, 1.0);
+  EXPECT_LT(r.rms_rate_hz, 0.01);
+}
+
+TEST(QuadratureTracker, AStuckMagnetometerIsRejectedAndLosesLock) {
+  SyntheticConfig c;
+  c.command = {{0.0, 7.0}};
+  c.duration_s = 20;
+  const auto run = generate(c);
+  QuadratureTracker est;
+  double stuck[3] = {0, 0, 0};
+  const auto r = run_estimator(est, run, 200, 0, 1e9, [&](ImuInput& s) {
+    const double t = ns_to_s(s.t_ns);
+    if (t < 10.0) {
+      stuck[0] = s.mag_x;
+      stuck[1] = s.mag_y;
+      stuck[2] = s.mag_z;
+    } else {
+      s.mag_x = stuck[0];  // still flagged fresh, the values frozen
+      s.mag_y = stuck[1];
+      s.mag_z = stuck[2];
+    }
+  });
+  EXPECT_GT(rejection(est, "mag_repeated"), 500u);
+  EXPECT_EQ(r.ticks.back().state, State::Lost);
+  EXPECT_GE(event(est, "mag_gap"), 1u);
+}
+
+TEST(QuadratureTracker, TimeGoingFarBackRestarts) {
+  SyntheticConfig c;
+  c.command = {{0.0, 6.5}};
+  c.duration_s = 12;
+  auto run = generate(c);
+  // Replay the run a second time on the same clock (an autopilot reboot): time jumps back 12 s.
+  auto again = run.samples;
+  run.samples.insert(run.samples.end(), again.begin(), again.end());
+  QuadratureTracker est;
+  TickDriver d(est, 200);
+  std::vector<RateOutput> out;
+  for (const auto& s : run.samples) d.add(s, [&](const RateOutput& o) { out.push_back(o); });
+  EXPECT_EQ(est.events().at("time_reset"), 1u);
+  EXPECT_EQ(out.back().state, State::Tracking);
+  EXPECT_NEAR(rad_s_to_hz(out.back().rate_rad_s), 6.5, 0.02);
+}
+
+TEST(QuadratureTracker, ReportsVariancesThatCoverItsErrors) {
+  SyntheticConfig c;
+  c.command = {{0.0, 7.0}};
+  c.duration_s = 20;
+  const auto run = generate(c);
+  QuadratureTracker est;
+  const auto r = run_estimator(est, run, 200, 5.0);
+  int inside = 0, n = 0;
+  for (const auto& o : r.ticks) {
+    const double t = ns_to_s(o.t_ns);
+    if (t < 5.0) continue;
+    const double e = o.rate_rad_s - run.truth.rate_at(t);
+    inside += std::abs(e) < 3.0 * std::sqrt(o.rate_variance);
+    ++n;
+  }
+  EXPECT_GT(static_cast<double>(inside) / n, 0.9);
+}
