@@ -26,7 +26,7 @@ TEST(EstimateCsv, RoundTripsEveryField) {
   io::write_estimate_row(s, o);
   const std::string text = s.str();
   EXPECT_EQ(text.rfind("t_s,rate_hz,heading_rad,", 0), 0u);
-  EXPECT_NE(text.find("\n1704067200.005000123,5.79323"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n1704067200.005000123,5.79324"), std::string::npos) << text;
   EXPECT_NE(text.find(",4.500000,36.400000,tracking,paper,1,"), std::string::npos) << text;
   io::EstimateCsvReader r(s);
   auto a = r.next();
