@@ -12,22 +12,25 @@ ImuCsvReader::ImuCsvReader(std::istream& in) : in_(in) {
   std::string header;
   if (!std::getline(in_, header)) throw std::runtime_error("empty IMU CSV (no header line)");
   names_ = split_csv(header);
-  auto col = [&](const char* name) {
+  auto col = [&](const char* name, const char* alias = nullptr) {
     for (std::size_t i = 0; i < names_.size(); ++i)
-      if (names_[i] == name) return static_cast<int>(i);
+      if (names_[i] == name || (alias && names_[i] == alias)) return static_cast<int>(i);
     return -1;
   };
   t_s_ = col("t_s");
   t_ns_ = col("t_ns");
-  gz_ = col("gyro_z");
-  mx_ = col("mag_x");
-  my_ = col("mag_y");
-  mz_ = col("mag_z");
+  // Aliases: the simulator's imu.csv (gx.., fields_updated, gyro_clipping bit masks).
+  gz_ = col("gyro_z", "gz");
+  mx_ = col("mag_x", "mx");
+  my_ = col("mag_y", "my");
+  mz_ = col("mag_z", "mz");
   fresh_ = col("mag_fresh");
-  ax_ = col("accel_x");
-  ay_ = col("accel_y");
-  az_ = col("accel_z");
+  fields_ = col("fields_updated");
+  ax_ = col("accel_x", "ax");
+  ay_ = col("accel_y", "ay");
+  az_ = col("accel_z", "az");
   clip_ = col("gyro_clipped");
+  clip_bits_ = col("gyro_clipping");
   range_ = col("gyro_range_rad_s");
   if (t_s_ < 0 && t_ns_ < 0) throw std::runtime_error("IMU CSV has no t_s or t_ns column");
   for (auto [idx, name] : {std::pair{gz_, "gyro_z"}, {mx_, "mag_x"}, {my_, "mag_y"}, {mz_, "mag_z"}}) {
@@ -58,10 +61,12 @@ std::optional<ImuInput> ImuCsvReader::next() {
     s.accel_y = at(ay_);
     s.accel_z = at(az_);
     s.accel_fresh = ax_ >= 0 && ay_ >= 0;
-    s.gyro_clipped = at(clip_) != 0.0;
+    s.gyro_clipped = at(clip_) != 0.0 || (clip_bits_ >= 0 && (static_cast<int>(at(clip_bits_)) & 0x04) != 0);
     s.gyro_range_rad_s = at(range_);
     if (fresh_ >= 0) {
       s.mag_fresh = at(fresh_) != 0.0;
+    } else if (fields_ >= 0) {
+      s.mag_fresh = (static_cast<int>(at(fields_)) & 0x01C0) != 0;
     } else {
       s.mag_fresh = !have_prev_mag_ || s.mag_x != prev_mag_[0] || s.mag_y != prev_mag_[1] || s.mag_z != prev_mag_[2];
     }

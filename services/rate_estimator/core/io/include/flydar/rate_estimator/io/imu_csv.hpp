@@ -5,6 +5,8 @@
 //   gyro_z              rad/s, body FRD                                 (required)
 //   mag_x mag_y mag_z   gauss                                           (required)
 //   mag_fresh           1 if the magnetometer value is new              (else: new when it changed)
+// The simulator's imu.csv names are accepted too: gx gy gz ax ay az mx my mz, fields_updated
+// (bits 6-8: magnetometer new) and gyro_clipping (bit 2: z).
 //   gyro_x gyro_y accel_x accel_y accel_z   rad/s, m/s^2                (optional)
 //   gyro_clipped        1 if the gyro z clipped                         (optional)
 //   gyro_range_rad_s                                                    (optional)
@@ -32,7 +34,7 @@ class ImuCsvReader {
   std::istream& in_;
   std::vector<std::string> names_;
   int t_s_ = -1, t_ns_ = -1, gz_ = -1, mx_ = -1, my_ = -1, mz_ = -1, fresh_ = -1, ax_ = -1, ay_ = -1, az_ = -1,
-      clip_ = -1, range_ = -1;
+      clip_ = -1, range_ = -1, fields_ = -1, clip_bits_ = -1;
   std::uint64_t lines_ = 0, bad_ = 0;
   bool have_prev_mag_ = false;
   double prev_mag_[3] = {0, 0, 0};
