@@ -2,7 +2,7 @@
 # interface, the fixed-tick driver, configuration. No DDS here.
 flydar_add_library(flydar_rate_estimator_core
   SOURCES src/types.cpp src/estimator.cpp src/paper_ekf.cpp src/iron_calibration.cpp src/mag_timing.cpp
-          src/centripetal.cpp src/quadrature_tracker.cpp src/tick_driver.cpp src/config.cpp
+          src/centripetal.cpp src/timing_calibrator.cpp src/quadrature_tracker.cpp src/tick_driver.cpp src/config.cpp
   PUBLIC_DEPS flydar_common
   PRIVATE_DEPS Eigen3::Eigen)
 
@@ -14,7 +14,7 @@ flydar_add_library(flydar_rate_synthetic
 
 flydar_add_gtest(rate_estimator_core
   SOURCES src/mag_timing_test.cpp src/quadrature_tracker_test.cpp src/paper_ekf_test.cpp src/iron_calibration_test.cpp
-          src/tick_driver_test.cpp
+          src/tick_driver_test.cpp src/timing_calibrator_test.cpp
   DEPS flydar_rate_estimator_core flydar_rate_synthetic)
 
 # File formats of the offline estimator (MAVLink through the IMU gateway's core, IMU CSV, est.csv).

@@ -27,6 +27,8 @@ void load(ConfigMap& map, RateEstimatorConfig& c) {
   auto& q = c.own;
   o.get("gyro_margin", q.gyro_margin, 0.0, 0.5)
       .get("gyro_noise_rad_s", q.gyro_noise_rad_s, 1e-6, 10.0)
+      .get("gyro_bias_prior", q.gyro_bias_prior, 1e-6, 10.0)
+      .get("gyro_averaged", q.gyro_averaged)
       .get("gyro_bias_walk", q.gyro_bias_walk, 0.0, 10.0)
       .get("rate_time_constant_s", q.rate_time_constant_s, 0.01, 100.0)
       .get("target_walk", q.target_walk, 0.0, 1e4)
@@ -40,6 +42,7 @@ void load(ConfigMap& map, RateEstimatorConfig& c) {
       .get("accel_range_m_s2", q.accel_range_m_s2, 1.0, 1e4)
       .get("accel_noise_m_s2", q.accel_noise_m_s2, 1e-6, 100.0)
       .get("centripetal_walk", q.centripetal_walk, 0.0, 100.0)
+      .get("tilt_walk", q.tilt_walk, 0.0, 100.0)
       .get("gate_sigma", q.gate_sigma, 1.0, 100.0)
       .get("max_outliers", q.max_outliers, 1, 1000)
       .get("lock_updates", q.lock_updates, 1, 10000)

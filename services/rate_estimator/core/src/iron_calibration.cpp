@@ -17,42 +17,84 @@ void IronCalibration::reset() { *this = IronCalibration(config_); }
 
 void IronCalibration::add(double mx, double my) {
   ++samples_;
-  if (!have_ref_) {
-    batch_x_[static_cast<std::size_t>(batch_n_)] = mx;
-    batch_y_[static_cast<std::size_t>(batch_n_)] = my;
-    if (++batch_n_ < std::min(config_.min_samples, 64)) return;
-    // Reference: the batch's mean (inside the ellipse) and spread.
-    double sx = 0, sy = 0;
-    for (int i = 0; i < batch_n_; ++i) {
-      sx += batch_x_[static_cast<std::size_t>(i)];
-      sy += batch_y_[static_cast<std::size_t>(i)];
+  if (!valid_) {
+    buf_x_[buf_head_] = mx;
+    buf_y_[buf_head_] = my;
+    buf_head_ = (buf_head_ + 1) % kBuffer;
+    buf_n_ = std::min(buf_n_ + 1, kBuffer);
+    if (buf_n_ >= static_cast<std::size_t>(config_.min_samples) && ++since_fit_ >= config_.refit_every) {
+      since_fit_ = 0;
+      first_fit();
     }
-    ref_x_ = sx / batch_n_;
-    ref_y_ = sy / batch_n_;
-    double ss = 0;
-    for (int i = 0; i < batch_n_; ++i) {
-      ss += std::pow(batch_x_[static_cast<std::size_t>(i)] - ref_x_, 2) +
-            std::pow(batch_y_[static_cast<std::size_t>(i)] - ref_y_, 2);
-    }
-    scale_ = std::max(std::sqrt(ss / batch_n_), 1e-6);
-    have_ref_ = true;
-    const int n = batch_n_;
-    batch_n_ = 0;
-    for (int i = 0; i < n; ++i) add(batch_x_[static_cast<std::size_t>(i)], batch_y_[static_cast<std::size_t>(i)]);
-    samples_ -= static_cast<std::uint64_t>(n);
     return;
   }
+  accumulate(mx, my);
+  update_coverage(mx, my);
+  if (++since_fit_ >= config_.refit_every) {
+    since_fit_ = 0;
+    solve();
+  }
+}
+
+void IronCalibration::accumulate(double mx, double my) {
   const double x = (mx - ref_x_) / scale_, y = (my - ref_y_) / scale_;
   const double v[5] = {x * x, x * y, y * y, x, y};
   for (int i = 0; i < 5; ++i) {
     r_[i] = lambda_ * r_[i] + v[i];
     for (int j = i; j < 5; ++j) m_[i][j] = lambda_ * m_[i][j] + v[i] * v[j];
   }
-  update_coverage(mx, my);
-  if (++since_fit_ >= config_.refit_every) {
-    since_fit_ = 0;
-    solve();
+}
+
+std::size_t IronCalibration::covered_bins(double cx, double cy) const {
+  std::array<bool, 64> seen{};
+  for (std::size_t i = 0; i < buf_n_; ++i) {
+    const double a = wrap_2pi(std::atan2(buf_y_[i] - cy, buf_x_[i] - cx));
+    seen[static_cast<std::size_t>(std::min(static_cast<int>(a / kTwoPi * config_.coverage_bins), config_.coverage_bins - 1))] = true;
   }
+  return static_cast<std::size_t>(std::count(seen.begin(), seen.begin() + config_.coverage_bins, true));
+}
+
+bool IronCalibration::first_fit() {
+  // The buffer, centred on its mean and scaled by its spread (not spinning: no spread, no fit).
+  double sx = 0, sy = 0;
+  for (std::size_t i = 0; i < buf_n_; ++i) {
+    sx += buf_x_[i];
+    sy += buf_y_[i];
+  }
+  const double n = static_cast<double>(buf_n_);
+  ref_x_ = sx / n;
+  ref_y_ = sy / n;
+  double ss = 0;
+  for (std::size_t i = 0; i < buf_n_; ++i) ss += std::pow(buf_x_[i] - ref_x_, 2) + std::pow(buf_y_[i] - ref_y_, 2);
+  scale_ = std::sqrt(ss / n);
+  if (scale_ < 0.01) return false;  // gauss: the samples do not trace a circle
+  for (auto& row : m_)
+    for (auto& v : row) v = 0;
+  for (auto& v : r_) v = 0;
+  const double keep = lambda_;
+  lambda_ = 1.0;
+  for (std::size_t i = 0; i < buf_n_; ++i) accumulate(buf_x_[i], buf_y_[i]);
+  lambda_ = keep;
+  if (!solve_conic(m_, r_)) return false;
+  if (covered_bins(cx_, cy_) < static_cast<std::size_t>(std::ceil(config_.min_coverage * config_.coverage_bins))) {
+    valid_ = false;
+    return false;
+  }
+  // Re-centre the accumulation on the fitted centre, at the fitted size.
+  ref_x_ = cx_;
+  ref_y_ = cy_;
+  scale_ = radius_;
+  for (auto& row : m_)
+    for (auto& v : row) v = 0;
+  for (auto& v : r_) v = 0;
+  lambda_ = 1.0;
+  for (std::size_t i = 0; i < buf_n_; ++i) {
+    accumulate(buf_x_[i], buf_y_[i]);
+    update_coverage(buf_x_[i], buf_y_[i]);
+  }
+  lambda_ = keep;
+  valid_ = true;
+  return true;
 }
 
 void IronCalibration::update_coverage(double mx, double my) {
@@ -72,12 +114,15 @@ bool IronCalibration::solve() {
     if (s != 0 && samples_ - s <= recent) ++covered;
   }
   if (covered < config_.min_coverage * config_.coverage_bins) return false;
+  return solve_conic(m_, r_);
+}
 
+bool IronCalibration::solve_conic(const double m_in[5][5], const double r_in[5]) {
   Eigen::Matrix<double, 5, 5> m;
   Eigen::Matrix<double, 5, 1> r;
   for (int i = 0; i < 5; ++i) {
-    r(i) = r_[i];
-    for (int j = i; j < 5; ++j) m(i, j) = m(j, i) = m_[i][j];
+    r(i) = r_in[i];
+    for (int j = i; j < 5; ++j) m(i, j) = m(j, i) = m_in[i][j];
   }
   const Eigen::Matrix<double, 5, 1> p = m.ldlt().solve(r);
   if (!p.allFinite()) return false;
@@ -105,7 +150,6 @@ bool IronCalibration::solve() {
   w_[1][0] = w(1, 0);
   w_[1][1] = w(1, 1);
   radius_ = 1.0 / std::sqrt(std::sqrt(ev(0) * ev(1)));  // geometric mean of the semi-axes
-  valid_ = true;
   ++fits_;
   return true;
 }

@@ -9,7 +9,7 @@
 
 namespace flydar::rate {
 namespace {
-enum : int { kPsi = 0, kW = 1, kC = 2, kB = 3, kD = 4, kE = 5 };
+enum : int { kPsi = 0, kW = 1, kC = 2, kB = 3, kD = 4, kE = 5, kGc = 6, kGs = 7 };
 }
 
 QuadratureTracker::QuadratureTracker(const QuadratureTrackerConfig& config)
@@ -21,6 +21,8 @@ void QuadratureTracker::reset() {
   iron_.reset();
   timing_.reset();
   centripetal_.reset();
+  calib_.reset();
+  applied_offset_ = 0;
   north_.reset();
   have_t0_ = false;
   t_ = 0;
@@ -84,6 +86,8 @@ void QuadratureTracker::predict(double dt) {
   p_[kB][kB] += config_.gyro_bias_walk * config_.gyro_bias_walk * dt;
   p_[kD][kD] += config_.timing_walk * config_.timing_walk * dt;
   p_[kE][kE] += config_.centripetal_walk * config_.centripetal_walk * dt;
+  p_[kGc][kGc] += config_.tilt_walk * config_.tilt_walk * dt;
+  p_[kGs][kGs] += config_.tilt_walk * config_.tilt_walk * dt;
 }
 
 double QuadratureTracker::update(double innovation, const double h[kN], double r, int frozen) {
@@ -127,14 +131,6 @@ void QuadratureTracker::lose(const char* why) {
   acq_.clear();
 }
 
-void QuadratureTracker::reset_timing_offset(double range) {
-  // Keeps the heading: psi does not move, d starts at 0 with the model's new uncertainty.
-  x_[kD] = 0;
-  for (int i = 0; i < kN; ++i) p_[i][kD] = p_[kD][i] = 0;
-  p_[kD][kD] = range * range / 12.0 + config_.mag_latency_sd_s * config_.mag_latency_sd_s;
-  timing_range_at_reset_ = range;
-}
-
 void QuadratureTracker::rebase_phase(double phase, double age, double age_var) {
   // psi = phase + w (age + d): psi and d start correlated, so that later samples at a constant
   // rate cannot move d along the direction they do not see.
@@ -145,7 +141,6 @@ void QuadratureTracker::rebase_phase(double phase, double age, double age_var) {
   x_[kD] = 0;
   for (int i = 0; i < kN; ++i) p_[i][kD] = p_[kD][i] = p_[i][kPsi] = p_[kPsi][i] = 0;
   p_[kD][kD] = age_var + config_.mag_latency_sd_s * config_.mag_latency_sd_s;
-  timing_range_at_reset_ = std::sqrt(12.0 * age_var);
   p_[kPsi][kPsi] = noise * noise + w * w * p_[kD][kD];
   p_[kPsi][kD] = p_[kD][kPsi] = w * p_[kD][kD];
   timing_generation_ = timing_.generation();
@@ -166,18 +161,22 @@ bool QuadratureTracker::gyro_usable(const ImuInput& s) {
   return true;
 }
 
-void QuadratureTracker::update_gyro(double t) {
+void QuadratureTracker::update_gyro(double t, double interval) {
   if (!have_bias_) {
     x_[kB] = x_[kW] - gyro_;
     for (int i = 0; i < kN; ++i) p_[i][kB] = p_[kB][i] = p_[i][kW];
     p_[kB][kB] = p_[kW][kW] + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
     have_bias_ = true;
   }
+  // PX4 reports the gyro averaged over the IMU interval: the rate half an interval ago,
+  // w(t - T/2) = w - (T/2) (c - w) / tau.
+  const double k = config_.gyro_averaged ? 0.5 * interval / config_.rate_time_constant_s : 0.0;
   double h[kN] = {};
-  h[kW] = 1;
+  h[kW] = 1 + k;
+  h[kC] = -k;
   h[kB] = -1;
   const double r = config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
-  const double innovation = gyro_ - (x_[kW] - x_[kB]);
+  const double innovation = gyro_ - ((1 + k) * x_[kW] - k * x_[kC] - x_[kB]);
   double nis = update(innovation, h, r);
   if (nis > config_.gate_sigma * config_.gate_sigma) {
     // A gyro inside its range is not wrong (inversion is screened before): the rate moved faster
@@ -198,10 +197,14 @@ void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
   const double z = centripetal_.project(s.accel_x, s.accel_y);
   const double r = centripetal_.radius_m();
   const double w = x_[kW];
+  const double cp = std::cos(x_[kPsi]), sp = std::sin(x_[kPsi]);
   double h[kN] = {};
+  // (Not differentiated in psi: the gravity terms are unknown, they must not steer the heading.)
   h[kW] = 2.0 * r * w;
   h[kE] = 1.0;
-  const double innovation = z - (r * w * w + x_[kE]);
+  h[kGc] = cp;
+  h[kGs] = sp;
+  const double innovation = z - (r * w * w + x_[kE] + x_[kGc] * cp + x_[kGs] * sp);
   double hph = 0;
   for (int i = 0; i < kN; ++i)
     for (int j = 0; j < kN; ++j) hph += h[i] * p_[i][j] * h[j];
@@ -236,16 +239,34 @@ void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
 void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Estimate& when) {
   if (timing_.generation() != timing_generation_) {
     // The timing model (re)started: its instants moved; take the heading from this sample.
-    rebase_phase(phase, when.age_s, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);
+    rebase_phase(phase, when.age_s + applied_offset_, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);
     count_event("timing_rebase");
     return;
   }
-  // d, the offset of the true instant from the timing model's centre, is a constant only while
-  // that model stands still; when its range narrows, d starts again (at 0, with the new range).
-  const double range = when.from_grid ? when.range_s : 0.0;
-  if (range < 0.8 * timing_range_at_reset_) reset_timing_offset(range);
-  const bool stable = range > 0.95 * timing_range_at_reset_;
-  const double lag = when.age_s + x_[kD];
+  // The timing offset measured against the gyro (timing_calibrator.hpp) is applied to every
+  // sample; d is what remains unknown of it, a "consider" parameter with the calibrator's variance.
+  // (Only with a settled iron calibration: a young one bends the phase as the rate changes.)
+  const bool mature = iron_.samples() > static_cast<std::uint64_t>(config_.iron.memory_samples);
+  if (!saturated_ && state_ == State::Tracking && mature) calib_.on_mag(t, when.age_s, phase, x_[kW]);
+  const double prior = (when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0) +
+                       config_.mag_latency_sd_s * config_.mag_latency_sd_s;
+  if (std::abs(calib_.offset_s() - applied_offset_) > 10e-6) {
+    const double jump = std::abs(x_[kW] * (calib_.offset_s() - applied_offset_));
+    applied_offset_ = calib_.offset_s();
+    if (jump > 2.0 * phase_noise_rad()) {
+      rebase_phase(phase, when.age_s + applied_offset_, prior);
+      count_event("timing_calibrated");
+    }
+  }
+  const double var_d = calib_.variance_s2(prior);
+  if (p_[kD][kD] > var_d) {
+    const double f = std::sqrt(var_d / p_[kD][kD]);
+    for (int i = 0; i < kN; ++i) {
+      p_[i][kD] *= f;
+      p_[kD][i] *= f;
+    }
+  }
+  const double lag = when.age_s + applied_offset_ + x_[kD];
   const double w = x_[kW];
   // psi(t - lag) = psi - w lag + (dw/dt) lag^2 / 2, dw/dt = (c - w) / tau.
   const double k = 0.5 * lag * lag / config_.rate_time_constant_s;
@@ -259,9 +280,7 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   const double noise = phase_noise_rad();
   // The grid's jitter (or, without a grid, the whole interval) is noise of each sample.
   const double per_sample = when.from_grid ? timing_.jitter_s() * timing_.jitter_s() / 3.0 : when.var_s2;
-  // The timing offset is learnt only while the gyro carries the phase between samples (then a
-  // rate change separates it from a heading offset); otherwise it is held.
-  const double nis = update(innovation, h, noise * noise + w * w * per_sample, saturated_ || !stable ? kD : -1);
+  const double nis = update(innovation, h, noise * noise + w * w * per_sample, kD);
   if (nis > config_.gate_sigma * config_.gate_sigma) {
     count_event("mag_gated");
     if (++outliers_ > config_.max_outliers) lose("lock_lost");
@@ -283,7 +302,8 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   }
   const double t = ns_to_s(s.t_ns - t0_ns_);
   const MagTiming::Estimate when = timing_.update(t, s.mag_fresh);
-  if (running_ && t - last_imu_t_ > config_.gap_s) lose("imu_gap");
+  const double interval = t - last_imu_t_;
+  if (running_ && interval > config_.gap_s) lose("imu_gap");
   last_imu_t_ = t;
   if (running_) predict(t - t_);
   t_ = t;
@@ -298,7 +318,9 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
       centripetal_.learn(w, s.accel_x, s.accel_y);
     }
   }
-  if (running_ && usable && s.gyro_fresh) update_gyro(t);
+  const bool mature = iron_.samples() > static_cast<std::uint64_t>(config_.iron.memory_samples);
+  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh && running_ && state_ == State::Tracking && mature);
+  if (running_ && usable && s.gyro_fresh) update_gyro(t, std::min(interval, 0.1));
   if (running_ && config_.use_centripetal && s.accel_fresh && centripetal_.valid()) {
     const double lim = 0.98 * config_.accel_range_m_s2;
     if (std::abs(s.accel_x) < lim && std::abs(s.accel_y) < lim) update_centripetal(s, t);
@@ -342,13 +364,14 @@ void QuadratureTracker::acquire(double t, double phase, double age, double age_v
   const double mean_dt = dt_sum / static_cast<double>(rates.size());
   const double alias = kTwoPi / mean_dt;  // one extra turn per sample
 
-  // The gyro resolves aliasing: a usable reading picks the nearest alias, a clipped one a lower bound.
+  // A trusted gyro gives the rate (the increments only confirm it: one alias must agree); a
+  // clipped one gives a lower bound that resolves aliasing.
   const double range = config_.gyro_range_rad_s * (1.0 - config_.gyro_margin);
   if (!saturated_) {
     const double wg = gyro_ + (have_bias_ ? x_[kB] : 0.0);
     const double n = std::round((wg - w) / alias);
-    if (std::abs(w + n * alias - wg) < 3.0) {
-      w += n * alias;
+    if (std::abs(w + n * alias - wg) < 3.0 + spread) {
+      w = wg;
     } else {
       count_event("gyro_inconsistent");
     }
@@ -370,11 +393,16 @@ void QuadratureTracker::acquire(double t, double phase, double age, double age_v
   p_[kC][kC] = p_[kW][kW] + 1.0;
   p_[kW][kC] = p_[kC][kW] = p_[kW][kW];
   if (!saturated_) {
-    x_[kB] = w - gyro_;
+    // The rate is the gyro's: its uncertainty is the bias's.
+    x_[kB] = have_bias_ ? keep_b : 0.0;
+    const double vb = have_bias_ ? std::max(keep_bvar, 1e-6) : config_.gyro_bias_prior * config_.gyro_bias_prior;
     have_bias_ = true;
-    p_[kB][kB] = p_[kW][kW] + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
-    p_[kW][kB] = p_[kB][kW] = p_[kW][kW];  // b = w - gyro: correlated with the rate
-    p_[kC][kB] = p_[kB][kC] = p_[kW][kW];
+    p_[kW][kW] = vb + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
+    p_[kC][kC] = p_[kW][kW] + 1.0;
+    p_[kW][kC] = p_[kC][kW] = p_[kW][kW];
+    p_[kB][kB] = vb;
+    p_[kW][kB] = p_[kB][kW] = vb;
+    p_[kC][kB] = p_[kB][kC] = vb;
   } else {
     x_[kB] = keep_b;
     p_[kB][kB] = have_bias_ ? std::max(keep_bvar, 1e-4) : 1.0;
@@ -382,6 +410,7 @@ void QuadratureTracker::acquire(double t, double phase, double age, double age_v
   x_[kPsi] = acq_.back().phase + w * (t - acq_.back().t);
   rebase_phase(phase, age, age_var);
   p_[kE][kE] = 0.25;
+  p_[kGc][kGc] = p_[kGs][kGs] = 0.25;
   good_updates_ = 0;
   outliers_ = 0;
   nis_mean_ = 1.0;

@@ -21,6 +21,13 @@ double command_at(const SyntheticConfig& c, double t) {
   for (const auto& s : c.command) {
     if (t >= s.t_s) cmd = s.rate_hz;
   }
+  if (c.command_noise_hz > 0 && cmd > 0) {
+    // Five incommensurate sinusoids with periods 0.5..4 x the time scale; rms command_noise_hz.
+    const double periods[] = {0.5, 0.83, 1.37, 2.3, 4.0};
+    double v = 0;
+    for (int k = 0; k < 5; ++k) v += std::sin(kTwoPi * t / (periods[k] * c.command_noise_time_s) + 1.7 * k);
+    cmd += c.command_noise_hz * v * std::sqrt(2.0 / 5.0);
+  }
   return cmd;
 }
 
@@ -90,6 +97,7 @@ SyntheticRun generate(const SyntheticConfig& c) {
   std::int64_t mag_index = -1, reported_index = -1;
 
   const double imu_period = 1.0 / c.imu_hz;
+  double prev_t = 0.0;
   for (std::int64_t k = 1;; ++k) {
     double t = static_cast<double>(k) * imu_period;
     if (c.imu_jitter_s > 0) t += c.imu_jitter_s * uni(rng);
@@ -102,11 +110,17 @@ SyntheticRun generate(const SyntheticConfig& c) {
       }
       next_mag_t = grid_instant(++grid_k);
     }
-    if (inside(c.imu_gaps, t)) continue;
+    if (inside(c.imu_gaps, t)) {
+      prev_t = t;
+      continue;
+    }
     ImuInput s;
     s.t_ns = s_to_ns(t);
     const double w_true = run.truth.rate_at(t);
-    double g = w_true - c.gyro_bias_rad_s + c.gyro_noise_rad_s * gauss(rng);
+    // As PX4 (and the simulator) report it: the mean rate over the IMU interval.
+    const double w_mean = (psi_at(t) - psi_at(prev_t)) / (t - prev_t);
+    prev_t = t;
+    double g = w_mean - c.gyro_bias_rad_s + c.gyro_noise_rad_s * gauss(rng);
     if (std::abs(g) > c.gyro_range_rad_s) {
       if (c.gyro_wraps) {
         g -= std::copysign(2.0 * c.gyro_range_rad_s, g);

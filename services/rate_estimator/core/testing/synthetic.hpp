@@ -23,6 +23,8 @@ struct SyntheticConfig {
   std::vector<RateStep> command{{0.0, 8.0}};
   double initial_rate_hz = -1;    // < 0: start at the first command
   double tau_s = 0.3;             // first-order rate response to the command
+  double command_noise_hz = 0.0;  // pilot-like wander added to the command: rms of a sum of sinusoids
+  double command_noise_time_s = 2.0;  // its time scale
   double initial_heading_rad = 0.3;
   double imu_hz = 250.0;
   double imu_jitter_s = 0.0;      // uniform +- jitter of IMU sample instants
@@ -36,7 +38,7 @@ struct SyntheticConfig {
   double soft_xx = 1.0, soft_xy = 0.0, soft_yy = 1.0;  // symmetric soft-iron matrix
   double gyro_range_rad_s = 34.906585;
   bool gyro_wraps = false;        // beyond range: wraps to the other sign instead of clipping
-  double gyro_noise_rad_s = 0.003;  // per sample, 1 sigma
+  double gyro_noise_rad_s = 0.003;  // per sample, 1 sigma (on the mean rate over each IMU interval)
   double gyro_bias_rad_s = 0.01;
   double mag_latency_s = 0.0;     // measurement -> delivered
   double mag_jitter_s = 0.0;      // uniform +- jitter of magnetometer instants around their grid

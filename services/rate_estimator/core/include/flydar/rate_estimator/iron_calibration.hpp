@@ -9,10 +9,12 @@
 // heading offset and is taken as zero, the usual convention).
 //
 // Fit: algebraic least squares of the conic a X^2 + b XY + c Y^2 + d X + e Y = 1 in coordinates
-// centred and scaled on the first batch of data (so the origin lies inside the ellipse and the
-// normal equations are well conditioned), accumulated with exponential forgetting so the fit
-// follows slow changes (temperature, payload); the 5x5 system is solved every refit_every
-// samples. See Fitzgibbon, Pilu, Fisher, "Direct least square fitting of ellipses", PAMI 1999
+// centred and scaled so that the origin lies inside the ellipse (the "= 1" normalisation needs
+// that) and the normal equations are well conditioned. Until the first fit, recent samples are
+// kept in a buffer and fitted as a batch (centred on their mean) until they cover the ellipse;
+// from then on the sums are accumulated, centred on that first fit, with exponential forgetting
+// so the fit follows slow changes (temperature, payload, motor current); the 5x5 system is
+// solved every refit_every samples. See Fitzgibbon, Pilu, Fisher, "Direct least square fitting of ellipses", PAMI 1999
 // (here the simpler non-constrained form, with the ellipse condition b^2 < 4ac checked after).
 // A fit is accepted only once the samples cover most of the circle (angular bins).
 #include <array>
@@ -23,7 +25,7 @@ namespace flydar::rate {
 struct IronCalibrationConfig {
   double memory_samples = 1500.0;  // forgetting time constant, in magnetometer samples
   int refit_every = 16;            // samples between solves
-  int min_samples = 24;            // before the first fit
+  int min_samples = 32;            // before the first fit
   int coverage_bins = 16;          // angular bins around the ellipse...
   double min_coverage = 0.8;       // ...of which this fraction must hold recent samples
 };
@@ -46,14 +48,18 @@ class IronCalibration {
 
  private:
   bool solve();
+  bool solve_conic(const double m[5][5], const double r[5]);
+  void accumulate(double mx, double my);
   void update_coverage(double mx, double my);
+  bool first_fit();
+  std::size_t covered_bins(double cx, double cy) const;
 
   IronCalibrationConfig config_;
-  bool have_ref_ = false;
   double ref_x_ = 0, ref_y_ = 0, scale_ = 1;   // fit coordinates: X = (mx - ref_x) / scale
-  // First batch (to choose the reference) before accumulation starts.
-  std::array<double, 64> batch_x_{}, batch_y_{};
-  int batch_n_ = 0;
+  // Samples before the first fit.
+  static constexpr std::size_t kBuffer = 512;
+  std::array<double, kBuffer> buf_x_{}, buf_y_{};
+  std::size_t buf_n_ = 0, buf_head_ = 0;
   double m_[5][5] = {};  // sum of v v^T
   double r_[5] = {};     // sum of v
   double lambda_;

@@ -9,24 +9,29 @@
 //        w    rate, rad/s
 //        c    the rate it is heading for, rad/s
 //        b    gyro bias (true rate - gyro z), rad/s
-//        d    magnetometer timing offset, s (what the sample-instant model cannot know)
-//        e    centripetal measurement offset, m/s^2]
+//        d    residual magnetometer timing offset, s (consider parameter, see below)
+//        e    centripetal measurement offset, m/s^2
+//        gc, gs  gravity leaking into the centripetal measurement through the spin axis' tilt,
+//             m/s^2: fixed in the world, it turns with the heading in the body, g_c cos psi + g_s sin psi]
 // The rate follows its target through first-order dynamics, dw/dt = (c - w) / tau (a rotor
 // answers throttle that way; tau = rate_time_constant_s) and the target is a random walk (the
 // pilot, the rig's staircase): after a step of the target the filter predicts the exponential
 // approach instead of overshooting and ringing as a rate + rate-derivative model does.
 // Measurements, each with an innovation gate:
-//   - magnetometer phase, at its own instant t - age - d: age from the set-membership sample-
-//     instant model (mag_timing.hpp) with the grid's jitter as white noise, and d the part common
-//     to all samples (the grid's remaining ambiguity, the sensor's latency), observable whenever
-//     the rate changes; phase noise estimated online from the calibrated circle's radial scatter;
-//     innovation wrapped to (-pi, pi];
-//   - gyro z, h = w - b, whenever the gyro can be trusted: not clipped, inside its range by a
+//   - magnetometer phase, at its own instant t - age - eps - d: age from the set-membership
+//     sample-instant model (mag_timing.hpp), the grid's jitter as white noise; eps the constant
+//     part that model cannot see (where in the IMU period commensurate clocks put the samples, the
+//     sensor's latency), measured against the gyro whenever the rate changes while the gyro is
+//     trusted (timing_calibrator.hpp); d what is left unknown of eps, carried as a "consider"
+//     parameter (Schmidt-Kalman: its variance enters every update, it is never corrected); phase
+//     noise estimated online from the calibrated circle's radial scatter; innovation wrapped;
+//   - gyro z, h = w(t - T/2) - b (PX4 averages it over the IMU interval T), whenever it can be trusted: not clipped, inside its range by a
 //     margin, and consistent with the tracked rate (a reading inside the range while the tracked
 //     rate is beyond it comes from an inverting part, ICM-206xx style: counted "gyro_inverted");
 //     a trusted reading far from the prediction means the rate jumped: the rate's uncertainty is
 //     widened by the surprise and the reading taken ("gyro_jump");
-//   - centripetal acceleration, h = |r| w^2 + e (centripetal.hpp), once its geometry has been
+//   - centripetal acceleration, h = |r| w^2 + e + gc cos psi + gs sin psi (centripetal.hpp; the
+//     tilt terms would otherwise ripple the rate at the spin frequency), once its geometry has been
 //     calibrated against the trusted gyro: a direct rate measurement at the IMU rate that the
 //     gyro's range does not limit; two surprises in a row of the same sign are a rate jump
 //     ("accel_jump", handled as the gyro's), a single one an outlier ("accel_gated").
@@ -46,6 +51,7 @@
 #include "flydar/rate_estimator/iron_calibration.hpp"
 #include "flydar/rate_estimator/mag_timing.hpp"
 #include "flydar/rate_estimator/north_crossings.hpp"
+#include "flydar/rate_estimator/timing_calibrator.hpp"
 
 namespace flydar::rate {
 
@@ -53,6 +59,8 @@ struct QuadratureTrackerConfig {
   double gyro_range_rad_s = 34.906585;  // when the sample does not say (+-2000 deg/s)
   double gyro_margin = 0.02;            // gyro within this fraction of its range: not used
   double gyro_noise_rad_s = 0.005;      // gyro z noise per sample, 1 sigma
+  double gyro_bias_prior = 0.02;        // gyro bias before anything is known, rad/s (1 deg/s)
+  bool gyro_averaged = true;            // the gyro is the mean over the IMU interval (PX4), not a point
   double gyro_bias_walk = 2e-3;         // gyro bias random walk, rad/s/sqrt(s)
   double rate_time_constant_s = 0.5;    // first-order response of the rate to its target
   double target_walk = 0.3;             // steady random walk of the target rate, rad/s/sqrt(s)
@@ -66,6 +74,7 @@ struct QuadratureTrackerConfig {
   double accel_range_m_s2 = 156.9;      // +-16 g: readings near it are not used
   double accel_noise_m_s2 = 0.03;       // lower bound of the centripetal measurement noise
   double centripetal_walk = 0.01;       // random walk of its offset e, m/s^2/sqrt(s)
+  double tilt_walk = 0.3;               // random walk of the gravity-leak terms, m/s^2/sqrt(s) (tilt wobble)
   double gate_sigma = 6.0;              // innovations beyond this are outliers
   int max_outliers = 8;                 // consecutive magnetometer outliers: lock lost
   int lock_updates = 25;                // consistent magnetometer updates before "tracking"
@@ -78,7 +87,7 @@ struct QuadratureTrackerConfig {
 
 class QuadratureTracker final : public Estimator {
  public:
-  static constexpr int kN = 6;
+  static constexpr int kN = 8;
   explicit QuadratureTracker(const QuadratureTrackerConfig& config = {});
   Method method() const override { return Method::Own; }
   RateOutput tick(std::int64_t t_ns) override;
@@ -86,6 +95,7 @@ class QuadratureTracker final : public Estimator {
 
   const IronCalibration& iron() const { return iron_; }
   const MagTiming& timing() const { return timing_; }
+  const TimingCalibrator& timing_calibration() const { return calib_; }
   const CentripetalModel& centripetal() const { return centripetal_; }
   double phase_noise_rad() const;
   double accel_noise_m_s2() const;
@@ -107,16 +117,16 @@ class QuadratureTracker final : public Estimator {
   void lose(const char* why);
   bool gyro_usable(const ImuInput& s);
   void note_innovation(double nis, double t);
-  void update_gyro(double t);
+  void update_gyro(double t, double interval);
   void update_centripetal(const ImuInput& s, double t);
   void update_mag(double t, double phase, const MagTiming::Estimate& when);
   void rebase_phase(double phase, double age, double age_var);
-  void reset_timing_offset(double range);
 
   QuadratureTrackerConfig config_;
   IronCalibration iron_;
   MagTiming timing_;
   CentripetalModel centripetal_;
+  TimingCalibrator calib_;
   NorthCrossings north_;
 
   bool have_t0_ = false;
@@ -127,7 +137,7 @@ class QuadratureTracker final : public Estimator {
   bool saturated_ = false;
   double gyro_ = 0;
   std::uint64_t timing_generation_ = 0;
-  double timing_range_at_reset_ = 0;
+  double applied_offset_ = 0;       // timing offset applied to every magnetometer sample, s
 
   bool running_ = false;
   State state_ = State::Initialising;

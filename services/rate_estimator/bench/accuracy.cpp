@@ -1,0 +1,168 @@
+// bench-rate-accuracy: both estimators on the rig, hover and survey scenarios, measured against
+// truth and against the Cramér-Rao bound, plus a sweep of magnetometer rate and noise.
+//
+//   bench-rate-accuracy [--synthetic] [--seeds N] [--write DIR] [--no-sweep]
+//
+// --write DIR leaves imu.csv, rate.csv (truth) and est_<method>.csv per scenario in DIR/<scenario>/
+// for flydar-eval-rate (the figures).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <CLI/CLI.hpp>
+
+#include "flydar/common/frames.hpp"
+#include "flydar/common/time.hpp"
+#include "flydar/eval_rate/crb.hpp"
+#include "flydar/eval_rate/metrics.hpp"
+#include "flydar/rate_estimator/config.hpp"
+#include "flydar/rate_estimator/io/estimate_csv.hpp"
+#include "flydar/rate_estimator/io/imu_csv.hpp"
+#include "flydar/rate_estimator/tick_driver.hpp"
+#include "scenarios.hpp"
+
+using namespace flydar;
+using namespace flydar::rate;
+
+namespace {
+
+struct Run {
+  eval::EstimateSeries series;
+  std::vector<RateOutput> outputs;
+};
+
+RateEstimatorConfig g_config;
+
+Run run(Method m, const bench::Scenario& s, bool keep_outputs) {
+  RateEstimatorConfig c = g_config;
+  c.method = m;
+  auto est = make_estimator(c);
+  TickDriver d(*est, c.tick_hz);
+  Run r;
+  for (const auto& x : s.samples) {
+    d.add(x, [&](const RateOutput& o) {
+      r.series.t_s.push_back(ns_to_s(o.t_ns));
+      r.series.rate_hz.push_back(rad_s_to_hz(o.rate_rad_s));
+      r.series.heading_rad.push_back(o.heading_rad);
+      r.series.tracking.push_back(o.state == State::Tracking);
+      r.series.heading_valid.push_back(o.heading_valid);
+      if (keep_outputs) r.outputs.push_back(o);
+    });
+  }
+  return r;
+}
+
+void write_files(const std::string& dir, const bench::Scenario& s, const Run& paper, const Run& own) {
+  std::filesystem::create_directories(dir);
+  std::ofstream imu(dir + "/imu.csv");
+  io::write_imu_csv_header(imu);
+  for (const auto& x : s.samples) io::write_imu_csv_row(imu, x);
+  std::ofstream truth(dir + "/rate.csv");
+  truth << "t_ns,rate_hz,heading_rad,rate_command_hz\n";
+  const auto& t = s.truth.times();
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%lld,%.9f,%.9f,%.6f\n", static_cast<long long>(std::llround(t[i] * 1e9)),
+                  s.truth.rates()[i], s.truth.heading_rad(t[i]), s.truth.command_hz(t[i]));
+    truth << buf;
+  }
+  for (const auto* r : {&paper, &own}) {
+    std::ofstream f(dir + "/est_" + (r == &paper ? "paper" : "own") + ".csv");
+    io::write_estimate_header(f);
+    for (const auto& o : r->outputs) io::write_estimate_row(f, o);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"bench-rate-accuracy: rate estimators against truth and the Cramér-Rao bound"};
+  bool synthetic = false, no_sweep = false;
+  int seeds = 1;
+  std::string write_dir;
+  app.add_flag("--synthetic", synthetic, "synthetic look-alikes instead of the simulator");
+  app.add_option("--seeds", seeds, "runs per scenario (different seeds); medians are printed")->capture_default_str();
+  app.add_option("--write", write_dir, "write the inputs, truth and estimates for flydar-eval-rate here");
+  app.add_flag("--no-sweep", no_sweep, "skip the magnetometer rate/noise sweep");
+  std::string config_path, only;
+  app.add_option("--config", config_path, "rate estimator YAML (as flydar-rate-estimator --config)");
+  app.add_option("--scenario", only, "only this scenario (rig, hover, survey)");
+  CLI11_PARSE(app, argc, argv);
+  if (!config_path.empty()) {
+    ConfigMap map = ConfigMap::load_file(config_path);
+    load(map, g_config);
+    map.finish();
+  }
+  synthetic = synthetic || !bench::have_simulator();
+
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? std::nan("") : v[v.size() / 2];
+  };
+
+  std::printf("## Accuracy (%s, %d seed%s; medians over seeds)\n\n", synthetic ? "synthetic look-alikes" : "simulator",
+              seeds, seeds > 1 ? "s" : "");
+  std::printf("| scenario | method | RMS rate error (Hz) | max (Hz) | steady RMS (Hz) | steady std (Hz) | CRB 1 s (Hz) |"
+              " std / CRB | settling to 1%% (s) | heading RMS (deg) | tracking |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const std::string name : {"rig", "hover", "survey"}) {
+    if (!only.empty() && name != only) continue;
+    std::map<Method, std::vector<eval::Metrics>> all;
+    double crb1 = 0, crb2 = 0;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      bench::ScenarioOptions so;
+      so.seed = static_cast<std::uint64_t>(seed);
+      so.synthetic = synthetic;
+      const auto s = bench::make_scenario(name, so);
+      crb1 = eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 1);
+      crb2 = eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 2);
+      const bool keep = !write_dir.empty() && seed == 1;
+      const Run paper = run(Method::Paper, s, keep);
+      const Run own = run(Method::Own, s, keep);
+      all[Method::Paper].push_back(eval::compute_metrics(paper.series, s.truth));
+      all[Method::Own].push_back(eval::compute_metrics(own.series, s.truth));
+      if (keep) write_files(write_dir + "/" + name, s, paper, own);
+    }
+    for (Method m : {Method::Paper, Method::Own}) {
+      const auto& v = all[m];
+      auto med = [&](auto f) {
+        std::vector<double> x;
+        for (const auto& e : v) x.push_back(f(e));
+        return median(x);
+      };
+      const double bound = m == Method::Paper ? crb1 : crb2;
+      const double std_hz = med([](const eval::Metrics& e) { return e.steady_std_hz; });
+      std::printf("| %s | %s | %.4f | %.3f | %.4f | %.4f | %.5f | %.2f | %.3f | %.2f | %.1f%% |\n", name.c_str(),
+                  to_string(m), med([](const eval::Metrics& e) { return e.rms_rate_hz; }),
+                  med([](const eval::Metrics& e) { return e.max_abs_rate_hz; }),
+                  med([](const eval::Metrics& e) { return e.steady_rms_hz; }), std_hz, bound, std_hz / bound,
+                  med([](const eval::Metrics& e) { return e.settling_median_s; }),
+                  med([](const eval::Metrics& e) { return e.heading_rms_deg; }),
+                  100 * med([](const eval::Metrics& e) { return e.tracking_fraction; }));
+    }
+  }
+  std::printf("\nCRB: frequency bound for a 1 s window at the magnetometer's rate, noise and horizontal amplitude;"
+              " one axis for paper (it measures m_x), two for own.\n");
+
+  if (no_sweep) return 0;
+  std::printf("\n## Magnetometer rate and noise sweep (rig)\n\n");
+  std::printf("| mag rate (Hz) | noise (mG) | paper RMS (Hz) | own RMS (Hz) | paper steady std | own steady std |"
+              " own CRB 1 s | own tracking |\n|---|---|---|---|---|---|---|---|\n");
+  for (double hz : {50.0, 100.0, 150.0}) {
+    for (double k : {1.0, 3.0, 10.0}) {
+      bench::ScenarioOptions so;
+      so.mag_hz = hz;
+      so.noise_scale = k;
+      so.synthetic = synthetic;
+      const auto s = bench::make_scenario("rig", so);
+      const auto mp = eval::compute_metrics(run(Method::Paper, s, false).series, s.truth);
+      const auto mo = eval::compute_metrics(run(Method::Own, s, false).series, s.truth);
+      std::printf("| %.0f | %.1f | %.4f | %.4f | %.4f | %.4f | %.5f | %.1f%% |\n", hz, s.mag_noise_g * 1e3,
+                  mp.rms_rate_hz, mo.rms_rate_hz, mp.steady_std_hz, mo.steady_std_hz,
+                  eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 2),
+                  100 * mo.tracking_fraction);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,32 @@
+#pragma once
+// Benchmark inputs: the simulator's scenarios (rig, hover, survey) run through the real MAVLink
+// framing and the IMU gateway's parser and sample builder, or (without the simulator) synthetic
+// look-alikes. Each comes with its truth and the magnetometer figures the Cramér-Rao bound needs.
+#include <string>
+#include <vector>
+
+#include "flydar/eval_rate/metrics.hpp"
+#include "flydar/rate_estimator/types.hpp"
+
+namespace flydar::rate::bench {
+
+struct ScenarioOptions {
+  double mag_hz = 0;        // 0: the scenario's own
+  double noise_scale = 1;   // multiplies the magnetometer noise
+  std::uint64_t seed = 1;
+  bool synthetic = false;   // force the synthetic look-alike even with the simulator
+};
+
+struct Scenario {
+  std::string name;
+  std::string source;                 // "simulator" or "synthetic"
+  std::vector<ImuInput> samples;
+  eval::TruthSeries truth;
+  double mag_amplitude_g = 0, mag_noise_g = 0, mag_hz = 0;  // for the bound
+  double gyro_limit_hz = 0;
+};
+
+bool have_simulator();
+Scenario make_scenario(const std::string& name, const ScenarioOptions& options = {});
+
+}  // namespace flydar::rate::bench

@@ -1,0 +1,65 @@
+#include "flydar/rate_estimator/timing_calibrator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "flydar/common/frames.hpp"
+
+using namespace flydar;
+using flydar::rate::TimingCalibrator;
+
+namespace {
+// Rate steps 3 -> 5 Hz (first order, tau 0.4 s); gyro at 200 Hz (mean over each interval, with a
+// bias); magnetometer phase at the true instant, the model believing it `error_s` later.
+double run(double error_s, double gyro_bias, double phase_noise, int seed) {
+  std::mt19937 rng(static_cast<unsigned>(seed));
+  std::normal_distribution<double> n(0, 1);
+  TimingCalibrator cal;
+  const double dt = 0.005;
+  double w = hz_to_rad_s(3), psi = 0;
+  std::vector<double> psi_hist, w_hist;
+  for (int k = 0; k < 8000; ++k) {
+    const double t = k * dt;
+    const double cmd = hz_to_rad_s(3.0 + std::floor(t / 8.0) * 0.5);
+    // integrate finely over the interval, remembering the mean rate
+    double mean = 0;
+    for (int j = 0; j < 10; ++j) {
+      psi += w * dt / 10;
+      mean += w / 10;
+      w += (cmd - w) * (dt / 10) / 0.4;
+    }
+    psi_hist.push_back(psi);
+    w_hist.push_back(w);
+    cal.on_gyro(t, dt, mean - gyro_bias + 0.002 * n(rng), true);
+    if (k % 2 == 0 && k > 2) {
+      const double age_true = 0.0025 + error_s;  // the model says 2.5 ms
+      // psi at t - age_true (interpolate within the last interval)
+      const double f = age_true / dt;
+      const double p = psi_hist[psi_hist.size() - 1] - f * (psi_hist[psi_hist.size() - 1] - psi_hist[psi_hist.size() - 2]);
+      cal.on_mag(t, 0.0025, wrap_pi(p + phase_noise * n(rng)), w);
+    }
+  }
+  cal.on_gyro(40.0, dt, 0, false);  // the run ends
+  return cal.offset_s();
+}
+}  // namespace
+
+TEST(TimingCalibrator, MeasuresTheMagnetometerOffsetAgainstTheGyro) {
+  EXPECT_NEAR(run(1.2e-3, 0.0, 0.005, 1), 1.2e-3, 0.1e-3);
+  EXPECT_NEAR(run(-0.7e-3, 0.01, 0.005, 2), -0.7e-3, 0.1e-3);  // a gyro bias is a drift, not an offset
+}
+
+TEST(TimingCalibrator, AtOneRateItLearnsNothing) {
+  TimingCalibrator cal;
+  for (int k = 0; k < 4000; ++k) {
+    const double t = k * 0.005;
+    cal.on_gyro(t, 0.005, 30.0, true);
+    if (k % 2 == 0) cal.on_mag(t, 0.0025, wrap_pi(30.0 * (t - 0.004)), 30.0);
+  }
+  cal.on_gyro(20.0, 0.005, 0, false);
+  EXPECT_EQ(cal.runs_used(), 0u);
+  EXPECT_EQ(cal.offset_s(), 0.0);
+  EXPECT_EQ(cal.variance_s2(1e-6), 1e-6);
+}
