@@ -53,6 +53,13 @@ Run run(Method m, const bench::Scenario& s, bool keep_outputs) {
   return r;
 }
 
+// Scored: from 3 s after spin-up to spin-down (see metrics.hpp).
+eval::MetricsConfig scored(const bench::Scenario& s) {
+  eval::MetricsConfig c;
+  std::tie(c.from_s, c.to_s) = s.truth.active_window();
+  return c;
+}
+
 void write_files(const std::string& dir, const bench::Scenario& s, const Run& paper, const Run& own) {
   std::filesystem::create_directories(dir);
   std::ofstream imu(dir + "/imu.csv");
@@ -120,8 +127,8 @@ int main(int argc, char** argv) {
       const bool keep = !write_dir.empty() && seed == 1;
       const Run paper = run(Method::Paper, s, keep);
       const Run own = run(Method::Own, s, keep);
-      all[Method::Paper].push_back(eval::compute_metrics(paper.series, s.truth));
-      all[Method::Own].push_back(eval::compute_metrics(own.series, s.truth));
+      all[Method::Paper].push_back(eval::compute_metrics(paper.series, s.truth, scored(s)));
+      all[Method::Own].push_back(eval::compute_metrics(own.series, s.truth, scored(s)));
       if (keep) write_files(write_dir + "/" + name, s, paper, own);
     }
     for (Method m : {Method::Paper, Method::Own}) {
@@ -142,6 +149,7 @@ int main(int argc, char** argv) {
                   100 * med([](const eval::Metrics& e) { return e.tracking_fraction; }));
     }
   }
+  std::printf("\nScored from 3 s after the spin-up command until the spin-down command; first lock ~1 s after spin-up.\n");
   std::printf("\nCRB: frequency bound for a 1 s window at the magnetometer's rate, noise and horizontal amplitude;"
               " one axis for paper (it measures m_x), two for own.\n");
 
@@ -156,8 +164,8 @@ int main(int argc, char** argv) {
       so.noise_scale = k;
       so.synthetic = synthetic;
       const auto s = bench::make_scenario("rig", so);
-      const auto mp = eval::compute_metrics(run(Method::Paper, s, false).series, s.truth);
-      const auto mo = eval::compute_metrics(run(Method::Own, s, false).series, s.truth);
+      const auto mp = eval::compute_metrics(run(Method::Paper, s, false).series, s.truth, scored(s));
+      const auto mo = eval::compute_metrics(run(Method::Own, s, false).series, s.truth, scored(s));
       std::printf("| %.0f | %.1f | %.4f | %.4f | %.4f | %.4f | %.5f | %.1f%% |\n", hz, s.mag_noise_g * 1e3,
                   mp.rms_rate_hz, mo.rms_rate_hz, mp.steady_std_hz, mo.steady_std_hz,
                   eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 2),

@@ -4,10 +4,11 @@ method: own                # own | paper
 tick_hz: 200               # output rate; also the paper EKF's period Ts = 1 / tick_hz
 gyro_range_rad_s: 34.906585  # +-2000 deg/s, when IMU samples do not say
 
-paper:                     # the ICRA 2020 EKF (paper_ekf.hpp)
-  q_bias: 4.0e-4           # process noise of w_bias per tick, (rad/s)^2
-  q_y: 1.0e-6              # process noise of the sinusoid states per tick
-  r: 4.0e-4                # variance of the normalised magnetometer x
+paper:                     # the ICRA 2020 EKF (paper_ekf.hpp); tuned on the rig scenario
+  q_bias: 3.0e-5           # process noise of w_bias per tick, (rad/s)^2
+  q_y: 1.0e-9              # process noise of the sinusoid states per tick
+  r: 1.0e-4                # variance of the normalised magnetometer x
+  centre_magnetometer: true  # remove the running mean of m_x, m_y (the paper assumes a calibrated magnetometer)
 
 own:                       # the project's estimator (quadrature_tracker.hpp)
   rate_time_constant_s: 0.5  # first-order response of the spin rate to throttle

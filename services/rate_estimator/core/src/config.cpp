@@ -21,7 +21,9 @@ void load(ConfigMap& map, RateEstimatorConfig& c) {
       .get("initial_bias_var", c.paper.initial_bias_var, 0.0, 1e6)
       .get("gap_s", c.paper.gap_s, 0.01, 60.0)
       .get("lock_s", c.paper.lock_s, 0.0, 60.0)
-      .get("cos_floor", c.paper.cos_floor, 1e-6, 0.5);
+      .get("cos_floor", c.paper.cos_floor, 1e-6, 0.5)
+      .get("centre_magnetometer", c.paper.centre_magnetometer)
+      .get("centre_time_s", c.paper.centre_time_s, 0.01, 1000.0);
 
   ConfigMap o = map.section("own");
   auto& q = c.own;

@@ -10,7 +10,7 @@ namespace flydar::rate {
 PaperEkf::PaperEkf(const PaperEkfConfig& config) : config_(config), ts_(1.0 / config.tick_hz) { reset(); }
 
 void PaperEkf::reset() {
-  have_imu_ = have_mag_ = running_ = false;
+  have_imu_ = have_mag_ = running_ = have_centre_ = false;
   x_[0] = config_.initial_bias_rad_s;
   x_[1] = x_[2] = 0;
   rate_ = 0;
@@ -24,9 +24,24 @@ void PaperEkf::add_screened(const ImuInput& s) {
   const double range = s.gyro_range_rad_s;
   saturated_ = s.gyro_clipped || (range > 0 && std::abs(u_) >= range);
   if (s.mag_fresh) {
-    const double norm = std::sqrt(s.mag_x * s.mag_x + s.mag_y * s.mag_y + s.mag_z * s.mag_z);
+    double mx = s.mag_x, my = s.mag_y;
+    if (config_.centre_magnetometer) {
+      if (!have_centre_) {
+        centre_x_ = mx;
+        centre_y_ = my;
+        have_centre_ = true;
+      } else {
+        const double a = std::min(1.0, ns_to_s(s.t_ns - last_mag_ns_) / config_.centre_time_s);
+        centre_x_ += a * (mx - centre_x_);
+        centre_y_ += a * (my - centre_y_);
+      }
+      last_mag_ns_ = s.t_ns;
+      mx -= centre_x_;
+      my -= centre_y_;
+    }
+    const double norm = std::sqrt(mx * mx + my * my + s.mag_z * s.mag_z);
     if (norm > 0) {
-      const double xn = s.mag_x / norm, yn = s.mag_y / norm;
+      const double xn = mx / norm, yn = my / norm;
       have_mag_ = true;
       mag_t_ns_ = s.t_ns;
       mag_xn_ = xn;

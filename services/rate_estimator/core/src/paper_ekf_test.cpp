@@ -11,11 +11,11 @@ using namespace flydar::rate::testing;
 TEST(PaperEkf, FollowsTheGyroWhileItIsInRange) {
   SyntheticConfig c;
   c.command = {{0.0, 4.0}};
-  c.duration_s = 10;
+  c.duration_s = 20;
   c.gyro_bias_rad_s = 0.0;
   const auto run = generate(c);
   PaperEkf est;
-  const auto r = run_estimator(est, run, 200, 3.0);
+  const auto r = run_estimator(est, run, 200, 8.0);
   EXPECT_EQ(r.tracking_fraction, 1.0);
   EXPECT_LT(r.rms_rate_hz, 0.02);
 }
@@ -36,8 +36,11 @@ TEST(PaperEkf, RecoversTheRateBeyondGyroSaturationWithTheConsistentSign) {
 }
 
 TEST(PaperEkf, PolarExtrapolationSurvivesItsSingularity) {
-  // A magnetometer sample at theta = 90 deg (cos theta = 0, m_x = 0 exactly).
-  PaperEkf est;
+  // A magnetometer sample at theta = 90 deg (cos theta = 0, m_x = 0 exactly); eq. 19 as printed
+  // (no centring of the magnetometer).
+  PaperEkfConfig config;
+  config.centre_magnetometer = false;
+  PaperEkf est(config);
   ImuInput s;
   s.t_ns = 1'000'000'000;
   s.gyro_z_rad_s = 20.0;

@@ -47,6 +47,8 @@ int run(int argc, char** argv) {
   app.add_option("--steady-tol-hz", mc.steady_tol_hz, "steady state: true rate moved less than this...")
       ->capture_default_str();
   app.add_option("--steady-window-s", mc.steady_window_s, "...over this window")->capture_default_str();
+  bool whole = false;
+  app.add_flag("--whole-run", whole, "score every tick after the first lock (default: from 3 s after spin-up to spin-down)");
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
   log::init("eval-rate", common.log_level);
 
@@ -55,6 +57,12 @@ int run(int argc, char** argv) {
     truth = read_truth_csv(truth_path);
   } catch (const std::exception& e) {
     throw cli::UsageError(e.what());
+  }
+  if (!whole) {
+    const auto [from, to] = truth.active_window();
+    mc.from_s = from;
+    mc.to_s = to;
+    spdlog::info("scored from {:.2f} s to {:.2f} s (truth clock)", from, to);
   }
   std::vector<NamedEstimate> named;
   std::vector<MetricsRow> rows;

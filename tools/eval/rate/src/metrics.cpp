@@ -67,6 +67,19 @@ double TruthSeries::command_hz(double t) const {
   return command_[index(t, f)];
 }
 
+std::pair<double, double> TruthSeries::active_window(double min_hz, double settle_s) const {
+  if (command_.empty()) return {t_.front(), t_.back()};
+  double first = NAN, last = NAN;
+  for (std::size_t i = 0; i < command_.size(); ++i) {
+    if (command_[i] > min_hz) {
+      if (std::isnan(first)) first = t_[i];
+      last = t_[i];
+    }
+  }
+  if (std::isnan(first)) return {t_.front(), t_.back()};
+  return {first + settle_s, last};
+}
+
 std::vector<std::pair<double, double>> TruthSeries::command_steps(double min_step_hz) const {
   std::vector<std::pair<double, double>> steps;
   if (command_.empty()) return steps;
@@ -131,9 +144,12 @@ Metrics compute_metrics(const EstimateSeries& est, const TruthSeries& truth, con
   };
   double steady_sq = 0;
   std::vector<double> err(est.t_s.size(), 0.0);
+  const double from = std::isnan(config.from_s) ? -std::numeric_limits<double>::infinity() : config.from_s;
+  const double to = std::isnan(config.to_s) ? std::numeric_limits<double>::infinity() : config.to_s;
   for (std::size_t i = first; i < est.t_s.size(); ++i) {
     const double t = est.t_s[i];
-    if (t > truth.end()) break;
+    if (t > truth.end() || t > to) break;
+    if (t < from) continue;
     const double e = est.rate_hz[i] - truth.rate_hz(t);
     err[i] = e;
     se += e * e;
@@ -177,6 +193,7 @@ Metrics compute_metrics(const EstimateSeries& est, const TruthSeries& truth, con
   const auto steps = truth.command_steps(config.min_step_hz);
   for (std::size_t k = 0; k < steps.size(); ++k) {
     const double ts = steps[k].first;
+    if (ts < from || ts > to) continue;
     const double te = k + 1 < steps.size() ? steps[k + 1].first : std::min(truth.end(), est.t_s.back());
     const double tol = config.settle_fraction * std::abs(steps[k].second);
     double last_bad = ts;

@@ -22,6 +22,13 @@
 // equation is evaluated as r cos(theta + w_h dt) when |cos theta| < cos_floor, which removes the
 // singularity without changing the value.
 //
+// The paper's model (eq. 6) takes the magnetometer as calibrated: m_x swings about zero. A
+// magnetometer with hard iron (or motor interference) swings about an offset, which breaks the
+// linear predictor (eq. 12 holds only for a zero-mean sinusoid). With centre_magnetometer (the
+// default) the running mean of m_x and m_y over centre_time_s is removed first: the minimal
+// calibration the paper assumes, and the one deviation from it; set it false for the literal
+// method on raw data.
+//
 // Beyond the paper (which does not say): it starts with w_bias = initial_bias_rad_s, declares
 // itself lost after gap_s without IMU or magnetometer data and restarts its sinusoid states (keeping
 // the bias) when data returns; its heading output is the extrapolated raw magnetometer phase.
@@ -32,14 +39,18 @@ namespace flydar::rate {
 
 struct PaperEkfConfig {
   double tick_hz = 200.0;            // EKF rate 1/Ts; the tick driver must tick at this rate
-  double q_bias = 4e-4;              // process noise of w_bias per tick, (rad/s)^2
-  double q_y = 1e-6;                 // process noise of y_k per tick (normalised field)^2
-  double r = 4e-4;                   // variance of the normalised magnetometer x
+  // Tuned on the rig scenario (bench-rate-accuracy --config, best RMS over the staircase; the
+  // paper gives no values): smaller q_bias is quieter but settles in seconds, larger is noisy.
+  double q_bias = 3e-5;              // process noise of w_bias per tick, (rad/s)^2
+  double q_y = 1e-9;                 // process noise of y_k per tick (normalised field)^2
+  double r = 1e-4;                   // variance of the normalised magnetometer x
   double initial_bias_rad_s = 0.0;
   double initial_bias_var = 1.0;     // (rad/s)^2
   double gap_s = 1.0;                // no IMU or magnetometer for this long: lost
   double lock_s = 1.0;               // initialising for this long after a (re)start
   double cos_floor = 0.05;           // see eq. 19 above
+  bool centre_magnetometer = true;   // remove the running mean of m_x, m_y (see above)
+  double centre_time_s = 2.0;
 };
 
 class PaperEkf final : public Estimator {
@@ -68,6 +79,9 @@ class PaperEkf final : public Estimator {
   double u_ = 0;
   double mag_xn_ = 0, mag_r_ = 0, mag_theta_ = 0;
   bool saturated_ = false;
+  bool have_centre_ = false;
+  double centre_x_ = 0, centre_y_ = 0;
+  std::int64_t last_mag_ns_ = 0;
   // Filter.
   bool running_ = false;
   std::int64_t start_ns_ = 0;

@@ -10,7 +10,12 @@
 //  - Settling time after a step of the command: time from the step until |estimate - truth|
 //    stays below settle_fraction of the step size (until the next step or the end).
 //  - Heading RMS: wrapped heading error over tracking ticks with a valid heading.
+//  - Only ticks inside [from_s, to_s] count (NaN: no bound). active_window() gives the usual
+//    choice: from settle_s after the command first spins the body up until it last spins, so the
+//    acquisition from rest and the spin-down to rest are not scored (the time to first lock is
+//    reported instead).
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -34,6 +39,9 @@ class TruthSeries {
   bool empty() const { return t_.empty(); }
   double start() const { return t_.front(); }
   double end() const { return t_.back(); }
+  // [first instant the command exceeds min_hz + settle_s, last instant it does]; the whole
+  // series if there is no command.
+  std::pair<double, double> active_window(double min_hz = 0.5, double settle_s = 3.0) const;
   // Instants where the command changed by more than min_step_hz (with the step size).
   std::vector<std::pair<double, double>> command_steps(double min_step_hz = 0.05) const;
   const std::vector<double>& times() const { return t_; }
@@ -49,6 +57,8 @@ struct MetricsConfig {
   double steady_tol_hz = 0.005;
   double settle_fraction = 0.01;
   double min_step_hz = 0.05;
+  double from_s = std::numeric_limits<double>::quiet_NaN();
+  double to_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Metrics {
