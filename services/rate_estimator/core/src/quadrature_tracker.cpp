@@ -9,6 +9,9 @@
 
 namespace flydar::rate {
 namespace {
+// Fast paths of the angle wraps (the arguments are almost always in range already).
+inline double wrap_pi_fast(double a) { return (a > -kPi && a <= kPi) ? a : wrap_pi(a); }
+inline double wrap_2pi_fast(double a) { return (a >= 0 && a < kTwoPi) ? a : wrap_2pi(a); }
 enum : int { kPsi = 0, kW = 1, kC = 2, kB = 3, kD = 4, kE = 5, kGc = 6, kGs = 7 };
 }
 
@@ -54,7 +57,7 @@ void QuadratureTracker::predict(double dt) {
   const double tau = config_.rate_time_constant_s;
   const double beta = std::exp(-dt / tau);
   const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
-  x_[kPsi] += f01 * x_[kW] + f02 * x_[kC];
+  x_[kPsi] = wrap_2pi_fast(x_[kPsi] + f01 * x_[kW] + f02 * x_[kC]);  // kept in [0, 2 pi)
   x_[kW] = f11 * x_[kW] + f12 * x_[kC];
   // P = F P F' + Q; F is the identity except rows psi and w.
   for (int j = 0; j < kN; ++j) {
@@ -91,29 +94,33 @@ void QuadratureTracker::predict(double dt) {
 }
 
 double QuadratureTracker::update(double innovation, const double h[kN], double r, int frozen) {
+  // h is sparse (2 to 5 entries): P h' over its non-zero entries only.
+  int nz[kN];
+  int n = 0;
+  for (int j = 0; j < kN; ++j)
+    if (h[j] != 0.0) nz[n++] = j;
   double ph[kN];
   double s = r;
   for (int i = 0; i < kN; ++i) {
     double v = 0;
-    for (int j = 0; j < kN; ++j) v += p_[i][j] * h[j];
+    for (int k = 0; k < n; ++k) v += p_[i][nz[k]] * h[nz[k]];
     ph[i] = v;
-    s += h[i] * v;
   }
+  for (int k = 0; k < n; ++k) s += h[nz[k]] * ph[nz[k]];
   if (!(s > 0) || !std::isfinite(innovation)) {
     count_event("numerical");
     return 1e12;
   }
   const double nis = innovation * innovation / s;
   if (nis > config_.gate_sigma * config_.gate_sigma) return nis;
-  // Gain; a frozen state is a "consider" parameter: its uncertainty is in s, it is not corrected,
-  // its cross-covariances are (P' = P - K v' - v K' + K s K', v = P h').
+  // Gain; the timing offset d is a "consider" parameter in every update (its uncertainty is in s,
+  // it is never corrected, its cross-covariances are: P' = P - K v' - v K' + K s K', v = P h');
+  // `frozen` may name one more.
   double k[kN];
-  for (int i = 0; i < kN; ++i) k[i] = i == frozen ? 0.0 : ph[i] / s;
+  for (int i = 0; i < kN; ++i) k[i] = (i == frozen || i == kD) ? 0.0 : ph[i] / s;
   for (int i = 0; i < kN; ++i) x_[i] += k[i] * innovation;
   for (int i = 0; i < kN; ++i) {
-    for (int j = i; j < kN; ++j) {
-      p_[i][j] = p_[j][i] = p_[i][j] - k[i] * ph[j] - ph[i] * k[j] + k[i] * k[j] * s;
-    }
+    for (int j = i; j < kN; ++j) p_[i][j] = p_[j][i] = p_[i][j] - k[i] * ph[j] - ph[i] * k[j] + k[i] * k[j] * s;
   }
   return nis;
 }
@@ -246,7 +253,7 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   // The timing offset measured against the gyro (timing_calibrator.hpp) is applied to every
   // sample; d is what remains unknown of it, a "consider" parameter with the calibrator's variance.
   // (Only with a settled iron calibration: a young one bends the phase as the rate changes.)
-  const bool mature = iron_.samples() > static_cast<std::uint64_t>(config_.iron.memory_samples);
+  const bool mature = iron_.fits() >= 10;
   if (!saturated_ && state_ == State::Tracking && mature) calib_.on_mag(t, when.age_s, phase, x_[kW]);
   const double prior = (when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0) +
                        config_.mag_latency_sd_s * config_.mag_latency_sd_s;
@@ -276,11 +283,11 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   h[kC] = k;
   h[kD] = -w;
   const double predicted = x_[kPsi] - lag * w + k * (x_[kC] - w);
-  const double innovation = wrap_pi(phase - predicted);
+  const double innovation = wrap_pi_fast(phase - predicted);
   const double noise = phase_noise_rad();
   // The grid's jitter (or, without a grid, the whole interval) is noise of each sample.
   const double per_sample = when.from_grid ? timing_.jitter_s() * timing_.jitter_s() / 3.0 : when.var_s2;
-  const double nis = update(innovation, h, noise * noise + w * w * per_sample, kD);
+  const double nis = update(innovation, h, noise * noise + w * w * per_sample);
   if (nis > config_.gate_sigma * config_.gate_sigma) {
     count_event("mag_gated");
     if (++outliers_ > config_.max_outliers) lose("lock_lost");
@@ -318,7 +325,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
       centripetal_.learn(w, s.accel_x, s.accel_y);
     }
   }
-  const bool mature = iron_.samples() > static_cast<std::uint64_t>(config_.iron.memory_samples);
+  const bool mature = iron_.fits() >= 10;
   calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh && running_ && state_ == State::Tracking && mature);
   if (running_ && usable && s.gyro_fresh) update_gyro(t, std::min(interval, 0.1));
   if (running_ && config_.use_centripetal && s.accel_fresh && centripetal_.valid()) {
@@ -457,7 +464,7 @@ RateOutput QuadratureTracker::tick(std::int64_t t_ns) {
   out.state = state_;
   out.rate_rad_s = w;
   out.rate_variance = var_w;
-  out.heading_rad = wrap_2pi(psi);
+  out.heading_rad = wrap_2pi_fast(psi);
   out.heading_variance = var_psi;
   out.heading_valid = state_ == State::Tracking;
   out.revolution = out.heading_valid ? north_.update(out.heading_rad) : north_.count();

@@ -37,10 +37,10 @@ std::string write_rate_figure(const std::string& path, const TruthSeries& truth,
   const auto ttr = rel(tt);
   const auto tg = rel(gyro.t_s);
 
-  const plot::Color est_colors[] = {plot::colors::cycle(0), plot::colors::cycle(1), plot::colors::cycle(2),
-                                    plot::colors::cycle(3)};
+  const plot::Color est_colors[] = {plot::colors::cycle(0), plot::colors::cycle(1), plot::colors::cycle(3),
+                                    plot::colors::cycle(4)};
   auto& rate = fig.add_panel("Rotation rate: truth, saturated gyro and estimates", "time (s)", "rate (Hz)");
-  rate.line(tg, gyro.rate_hz, "gyro z (saturated)", plot::colors::kGrey, 1.5);
+  rate.line(tg, gyro.rate_hz, "gyro z (saturated)", plot::colors::cycle(2), 3.0);
   rate.line(ttr, tr, "truth", plot::colors::kBlack, 2.0);
   for (std::size_t k = 0; k < estimates.size(); ++k) {
     rate.line(rel(estimates[k].series.t_s), estimates[k].series.rate_hz, estimates[k].name, est_colors[k % 4], 1.2);
@@ -98,7 +98,7 @@ std::string write_rate_figure(const std::string& path, const TruthSeries& truth,
     zoom.xlim(a - t0, b - t0).independent_x();
   }
 
-  auto& head = fig.add_panel("Heading error (estimate - truth), where the estimate is valid", "time (s)",
+  auto& head = fig.add_panel("Heading error (estimate - truth) where valid, clipped to +-30 deg", "time (s)",
                              "error (deg)");
   for (std::size_t k = 0; k < estimates.size(); ++k) {
     const auto& s = estimates[k].series;
@@ -110,6 +110,7 @@ std::string write_rate_figure(const std::string& path, const TruthSeries& truth,
     head.line(rel(s.t_s), e, estimates[k].name, est_colors[k % 4], 1.0);
   }
   head.hline(0.0);
+  head.ylim(-30.0, 30.0);
   fig.share_x();
   const auto st = fig.save_png(path);
   return st ? std::string() : st.error;

@@ -110,8 +110,8 @@ class QuadratureTracker final : public Estimator {
 
  private:
   void predict(double dt);
-  // Scalar update: innovation z - h(x), measurement row h, variance r; state `frozen` (if >= 0)
-  // is not corrected. Returns the NIS; beyond the gate nothing is changed.
+  // Scalar update: innovation z - h(x), measurement row h, variance r; the timing offset (and
+  // state `frozen`, if >= 0) is not corrected. Returns the NIS; beyond the gate nothing changes.
   double update(double innovation, const double h[kN], double r, int frozen = -1);
   void acquire(double t, double phase, double age, double age_var);
   void lose(const char* why);
