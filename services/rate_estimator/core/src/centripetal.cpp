@@ -19,7 +19,7 @@ void CentripetalModel::learn(double w, double ax, double ay) {
   sy_[1] = lambda_ * sy_[1] + ay;
   sxy_[0] = lambda_ * sxy_[0] + x * ax;
   sxy_[1] = lambda_ * sxy_[1] + x * ay;
-  if (++count_ % 64 == 0) solve();
+  if (++count_ % 16 == 0) solve();
 }
 
 void CentripetalModel::solve() {

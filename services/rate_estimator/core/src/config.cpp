@@ -23,7 +23,8 @@ void load(ConfigMap& map, RateEstimatorConfig& c) {
       .get("lock_s", c.paper.lock_s, 0.0, 60.0)
       .get("cos_floor", c.paper.cos_floor, 1e-6, 0.5)
       .get("centre_magnetometer", c.paper.centre_magnetometer)
-      .get("centre_time_s", c.paper.centre_time_s, 0.01, 1000.0);
+      .get("centre_time_s", c.paper.centre_time_s, 0.01, 1000.0)
+      .get("start_rate_hz", c.paper.start_rate_hz, 0.0, 100.0);
 
   ConfigMap o = map.section("own");
   auto& q = c.own;

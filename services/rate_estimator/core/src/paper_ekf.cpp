@@ -10,7 +10,7 @@ namespace flydar::rate {
 PaperEkf::PaperEkf(const PaperEkfConfig& config) : config_(config), ts_(1.0 / config.tick_hz) { reset(); }
 
 void PaperEkf::reset() {
-  have_imu_ = have_mag_ = running_ = have_centre_ = false;
+  have_imu_ = have_mag_ = running_ = have_centre_ = spinning_ = false;
   x_[0] = config_.initial_bias_rad_s;
   x_[1] = x_[2] = 0;
   rate_ = 0;
@@ -21,6 +21,7 @@ void PaperEkf::add_screened(const ImuInput& s) {
   have_imu_ = true;
   imu_t_ns_ = s.t_ns;
   u_ = s.gyro_z_rad_s;
+  if (std::abs(u_) > hz_to_rad_s(config_.start_rate_hz)) spinning_ = true;
   const double range = s.gyro_range_rad_s;
   saturated_ = s.gyro_clipped || (range > 0 && std::abs(u_) >= range);
   if (s.mag_fresh) {
@@ -65,8 +66,9 @@ RateOutput PaperEkf::tick(std::int64_t t_ns) {
   out.method = Method::Paper;
   out.gyro_saturated = saturated_;
   const std::int64_t gap = static_cast<std::int64_t>(config_.gap_s * 1e9);
-  if (!have_imu_ || !have_mag_) {
+  if (!have_imu_ || !have_mag_ || !spinning_) {
     out.state = State::Initialising;
+    out.rate_rad_s = u_;
     return out;
   }
   if (t_ns - imu_t_ns_ > gap || t_ns - mag_t_ns_ > gap) {

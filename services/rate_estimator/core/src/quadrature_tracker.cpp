@@ -254,7 +254,7 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   // sample; d is what remains unknown of it, a "consider" parameter with the calibrator's variance.
   // (Only with a settled iron calibration: a young one bends the phase as the rate changes.)
   const bool mature = iron_.fits() >= 10;
-  if (!saturated_ && state_ == State::Tracking && mature) calib_.on_mag(t, when.age_s, phase, x_[kW]);
+  if (!saturated_ && state_ == State::Tracking && mature) calib_.on_mag(t, when.age_s, phase, x_[kW], when.range_s);
   const double prior = (when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0) +
                        config_.mag_latency_sd_s * config_.mag_latency_sd_s;
   if (std::abs(calib_.offset_s() - applied_offset_) > 10e-6) {

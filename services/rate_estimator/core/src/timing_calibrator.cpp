@@ -36,8 +36,21 @@ void TimingCalibrator::on_gyro(double t, double dt, double w, bool trusted) {
   g_ = w;
 }
 
-void TimingCalibrator::on_mag(double t, double age, double phase, double w) {
+void TimingCalibrator::on_mag(double t, double age, double phase, double w, double model_range) {
   if (!in_run_) return;
+  if (n_ == 0) run_range_ = model_range;
+  if (model_range < 0.8 * run_range_) {
+    // The sample-instant model changed under this run: start it again.
+    n_ = 0;
+    have_y_ = false;
+    t0_ = t;
+    heading_ = 0;
+    for (auto& r : a_)
+      for (auto& v : r) v = 0;
+    b_[0] = b_[1] = b_[2] = 0;
+    yy_ = 0;
+    run_range_ = model_range;
+  }
   // Gyro heading at the sample's model instant (the rate over this interval is g_).
   const double gyro_heading = heading_ - g_ * age;
   double y = wrap_pi(phase - gyro_heading);

@@ -18,7 +18,7 @@ struct CentripetalConfig {
   double memory_samples = 20000;  // forgetting time constant of the calibration, IMU samples
   double min_radius_m = 0.005;    // closer to the axis than this: too little signal
   double min_spread_rad2_s2 = 150;// std of w^2 over the calibration data (about 2 Hz around 5 Hz)
-  int min_samples = 200;
+  int min_samples = 100;
 };
 
 class CentripetalModel {

@@ -29,7 +29,9 @@
 // calibration the paper assumes, and the one deviation from it; set it false for the literal
 // method on raw data.
 //
-// Beyond the paper (which does not say): it starts with w_bias = initial_bias_rad_s, declares
+// Beyond the paper (which does not say): it starts once the gyro reads more than start_rate_hz (at
+// rest the magnetometer does not swing and the predictor's frequency is unobservable: started
+// there, it wanders off and may lock onto a wrong rate), with w_bias = initial_bias_rad_s; declares
 // itself lost after gap_s without IMU or magnetometer data and restarts its sinusoid states (keeping
 // the bias) when data returns; its heading output is the extrapolated raw magnetometer phase.
 #include "flydar/rate_estimator/estimator.hpp"
@@ -50,6 +52,7 @@ struct PaperEkfConfig {
   double lock_s = 1.0;               // initialising for this long after a (re)start
   double cos_floor = 0.05;           // see eq. 19 above
   bool centre_magnetometer = true;   // remove the running mean of m_x, m_y (see above)
+  double start_rate_hz = 1.0;        // the EKF starts when the gyro reads more than this
   double centre_time_s = 2.0;
 };
 
@@ -79,6 +82,7 @@ class PaperEkf final : public Estimator {
   double u_ = 0;
   double mag_xn_ = 0, mag_r_ = 0, mag_theta_ = 0;
   bool saturated_ = false;
+  bool spinning_ = false;            // the gyro has read more than start_rate_hz
   bool have_centre_ = false;
   double centre_x_ = 0, centre_y_ = 0;
   std::int64_t last_mag_ns_ = 0;

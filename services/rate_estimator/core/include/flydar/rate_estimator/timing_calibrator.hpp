@@ -29,7 +29,9 @@ class TimingCalibrator {
   // Every IMU sample: the gyro (if trusted) integrates the heading; dt since the previous sample.
   void on_gyro(double t, double dt, double w, bool trusted);
   // A magnetometer phase at model instant t - age (t: the IMU sample carrying it), gyro trusted.
-  void on_mag(double t, double age, double phase, double w);
+  // model_range: the sample-instant model's uncertainty; when it narrows the model's instants
+  // move, and a run spanning that is discarded (its errors would follow the rate's trend).
+  void on_mag(double t, double age, double phase, double w, double model_range = 0);
   // Combined estimate (0 until a run counted; the current run is folded in every 100 samples)
   // and its variance (prior_var until then).
   double offset_s() const { return offset_; }
@@ -53,6 +55,7 @@ class TimingCalibrator {
   double a_[3][3] = {}, b_[3] = {}, yy_ = 0;
   int n_ = 0;
   double t_last_ = 0;
+  double run_range_ = 0;
   double info_ = 0, weighted_ = 0;  // sum 1/var, sum eps/var over closed runs
   double total_info_ = 0;           // including the current run
   double offset_ = 0;
