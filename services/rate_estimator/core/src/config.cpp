@@ -41,6 +41,7 @@ void load(ConfigMap& map, RateEstimatorConfig& c) {
       .get("phase_noise_floor_rad", q.phase_noise_floor_rad, 0.0, 1.0)
       .get("timing_walk", q.timing_walk, 0.0, 1.0)
       .get("mag_latency_sd_s", q.mag_latency_sd_s, 0.0, 0.1)
+      .get("timing_max_rate_change", q.timing_max_rate_change, 0.0, 1e6)
       .get("use_centripetal", q.use_centripetal)
       .get("accel_range_m_s2", q.accel_range_m_s2, 1.0, 1e4)
       .get("accel_noise_m_s2", q.accel_noise_m_s2, 1e-6, 100.0)

@@ -17,6 +17,14 @@ enum : int { kPsi = 0, kW = 1, kC = 2, kB = 3, kD = 4, kE = 5, kGc = 6, kGs = 7 
 
 QuadratureTracker::QuadratureTracker(const QuadratureTrackerConfig& config)
     : config_(config), iron_(config.iron), timing_(config.timing), centripetal_(config.centripetal) {
+  // The timing calibrator re-computes phases of stored readings with the current iron fit.
+  phase_of_ = [this](double mx, double my, double& phase) {
+    if (!iron_.valid()) return false;
+    double ux = 0, uy = 0;
+    iron_.apply(mx, my, ux, uy);
+    phase = std::atan2(-uy, ux);
+    return true;
+  };
   reset();
 }
 
@@ -25,6 +33,7 @@ void QuadratureTracker::reset() {
   timing_.reset();
   centripetal_.reset();
   calib_.reset();
+  next_refresh_fits_ = 16;
   applied_offset_ = 0;
   north_.reset();
   have_t0_ = false;
@@ -243,7 +252,7 @@ void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
   note_innovation(nis, t);
 }
 
-void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Estimate& when) {
+void QuadratureTracker::update_mag(double t, double phase, double mx, double my, const MagTiming::Estimate& when) {
   if (timing_.generation() != timing_generation_) {
     // The timing model (re)started: its instants moved; take the heading from this sample.
     rebase_phase(phase, when.age_s + applied_offset_, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);
@@ -252,9 +261,18 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   }
   // The timing offset measured against the gyro (timing_calibrator.hpp) is applied to every
   // sample; d is what remains unknown of it, a "consider" parameter with the calibrator's variance.
-  // (Only with a settled iron calibration: a young one bends the phase as the rate changes.)
-  const bool mature = iron_.fits() >= 10;
-  if (!saturated_ && state_ == State::Tracking && mature) calib_.on_mag(t, when.age_s, phase, x_[kW], when.range_s);
+  // (Not while the rate changes violently, a spin-up: second-order errors of the gyro-integrated
+  // heading there would pass for an offset.)
+  const double accel = std::abs(x_[kC] - x_[kW]) / config_.rate_time_constant_s;
+  if (!saturated_ && state_ == State::Tracking && accel < config_.timing_max_rate_change) {
+    calib_.on_mag(t, when.age_s, mx, my, x_[kW], when.range_s, phase_of_);
+  }
+  // As the iron calibration matures (fits 16, 32, 64, ..., then every 1024), earlier runs are
+  // re-evaluated with it.
+  if (iron_.fits() >= next_refresh_fits_) {
+    calib_.refresh(phase_of_);
+    next_refresh_fits_ = next_refresh_fits_ < 1024 ? 2 * next_refresh_fits_ : next_refresh_fits_ + 1024;
+  }
   const double prior = (when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0) +
                        config_.mag_latency_sd_s * config_.mag_latency_sd_s;
   if (std::abs(calib_.offset_s() - applied_offset_) > 10e-6) {
@@ -325,8 +343,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
       centripetal_.learn(w, s.accel_x, s.accel_y);
     }
   }
-  const bool mature = iron_.fits() >= 10;
-  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh && running_ && state_ == State::Tracking && mature);
+  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh && running_ && state_ == State::Tracking, phase_of_);
   if (running_ && usable && s.gyro_fresh) update_gyro(t, std::min(interval, 0.1));
   if (running_ && config_.use_centripetal && s.accel_fresh && centripetal_.valid()) {
     const double lim = 0.98 * config_.accel_range_m_s2;
@@ -347,7 +364,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
     return;
   }
   radial_var_ += 0.01 * (radial * radial - radial_var_);
-  update_mag(t, phase, when);
+  update_mag(t, phase, s.mag_x, s.mag_y, when);
 }
 
 void QuadratureTracker::acquire(double t, double phase, double age, double age_var) {

@@ -15,62 +15,108 @@ double TimingCalibrator::variance_s2(double prior_var) const {
   return total_info_ > 0 ? 1.0 / (1.0 / prior_var + total_info_) : prior_var;
 }
 
-void TimingCalibrator::on_gyro(double t, double dt, double w, bool trusted) {
+void TimingCalibrator::on_gyro(double /*t*/, double dt, double w, bool trusted, const PhaseOf& phase_of) {
   if (!trusted) {
-    if (in_run_) end_run();
+    if (in_run_) end_run(phase_of);
     return;
   }
   if (!in_run_) {
     in_run_ = true;
-    run_start_ = t0_ = t;
     heading_ = 0;
-    have_y_ = false;
-    for (auto& r : a_)
-      for (auto& v : r) v = 0;
-    b_[0] = b_[1] = b_[2] = 0;
-    yy_ = 0;
-    n_ = 0;
+    run_.clear();
+    run_head_ = 0;
   } else {
     heading_ += w * dt;  // w: the mean rate over the interval (PX4 integrates the gyro)
   }
   g_ = w;
 }
 
-void TimingCalibrator::on_mag(double t, double age, double phase, double w, double model_range) {
+void TimingCalibrator::on_mag(double t, double age, double mx, double my, double w, double model_range,
+                              const PhaseOf& phase_of) {
   if (!in_run_) return;
-  if (n_ == 0) run_range_ = model_range;
+  if (run_.empty()) run_range_ = model_range;
   if (model_range < 0.8 * run_range_) {
-    // The sample-instant model changed under this run: start it again.
-    n_ = 0;
-    have_y_ = false;
-    t0_ = t;
-    heading_ = 0;
-    for (auto& r : a_)
-      for (auto& v : r) v = 0;
-    b_[0] = b_[1] = b_[2] = 0;
-    yy_ = 0;
+    run_.clear();  // the sample-instant model changed under this run: start it again
+    run_head_ = 0;
     run_range_ = model_range;
   }
   // Gyro heading at the sample's model instant (the rate over this interval is g_).
-  const double gyro_heading = heading_ - g_ * age;
-  double y = wrap_pi(phase - gyro_heading);
-  if (have_y_) y = last_y_ + wrap_pi(y - last_y_);  // unwrapped within the run
-  last_y_ = y;
-  have_y_ = true;
-  const double x[3] = {1.0, t - t0_, w};
-  for (int i = 0; i < 3; ++i) {
-    b_[i] += x[i] * y;
-    for (int j = 0; j < 3; ++j) a_[i][j] += x[i] * x[j];
+  const Sample s{t, age, mx, my, w, heading_ - g_ * age};
+  if (run_.size() < static_cast<std::size_t>(config_.max_run_samples)) {
+    run_.push_back(s);
+  } else {
+    run_[run_head_] = s;
+    run_head_ = (run_head_ + 1) % run_.size();
   }
-  yy_ += y * y;
-  t_last_ = t;
-  if (++n_ % 100 == 0) combine();
+  if (run_.size() % static_cast<std::size_t>(config_.evaluate_every) == 0) combine(phase_of);
 }
 
-void TimingCalibrator::combine() {
+bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t head, const PhaseOf& phase_of,
+                                    double& eps, double& var) const {
+  const std::size_t n = run.size();
+  if (n < 10) return false;
+  // In time order (the ring may have wrapped).
+  auto at = [&](std::size_t i) -> const Sample& { return run[(head + i) % n]; };
+  const double t0 = at(0).t;
+  if (at(n - 1).t - t0 < config_.min_run_s) return false;
+  double a[3][3] = {}, b[3] = {}, yy = 0;
+  double last = 0;
+  bool have = false;
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Sample& s = at(i);
+    double phase = 0;
+    if (!phase_of(s.mx, s.my, phase)) continue;
+    double y = wrap_pi(phase - s.gyro_heading);
+    if (have) y = last + wrap_pi(y - last);  // unwrapped through the run
+    last = y;
+    have = true;
+    const double x[3] = {1.0, s.t - t0, s.w};
+    for (int r = 0; r < 3; ++r) {
+      b[r] += x[r] * y;
+      for (int c = 0; c < 3; ++c) a[r][c] += x[r] * x[c];
+    }
+    yy += y * y;
+    ++used;
+  }
+  if (used < 10) return false;
+  const double nu = static_cast<double>(used);
+  const double mean_w = a[0][2] / nu;
+  const double var_w = a[2][2] / nu - mean_w * mean_w;
+  if (!(var_w > config_.min_rate_spread * config_.min_rate_spread)) return false;
+  Eigen::Matrix3d am;
+  Eigen::Vector3d bv;
+  for (int r = 0; r < 3; ++r) {
+    bv(r) = b[r];
+    for (int c = 0; c < 3; ++c) am(r, c) = a[r][c];
+  }
+  Eigen::LDLT<Eigen::Matrix3d> ldlt(am);
+  if (ldlt.info() != Eigen::Success) return false;
+  const Eigen::Vector3d p = ldlt.solve(bv);
+  const double rss = std::max(yy - p.dot(bv), 0.0);
+  const double sigma2 = rss / std::max(nu - 3.0, 1.0);
+  const Eigen::Matrix3d cov = ldlt.solve(Eigen::Matrix3d::Identity()) * sigma2;
+  eps = -p(2);
+  var = cov(2, 2);
+  return std::isfinite(eps) && var > 0;
+}
+
+void TimingCalibrator::refresh(const PhaseOf& phase_of) {
+  info_ = weighted_ = 0;
+  for (const Run& r : closed_) {
+    double eps = 0, var = 0;
+    if (run_estimate(r.samples, 0, phase_of, eps, var)) {
+      info_ += 1.0 / var;
+      weighted_ += eps / var;
+    }
+  }
+  combine(phase_of);
+}
+
+void TimingCalibrator::combine(const PhaseOf& phase_of) {
   double eps = 0, var = 0;
   double info = info_, weighted = weighted_;
-  if (run_estimate(eps, var)) {
+  if (in_run_ && run_estimate(run_, run_head_, phase_of, eps, var)) {
     info += 1.0 / var;
     weighted += eps / var;
   }
@@ -80,38 +126,23 @@ void TimingCalibrator::combine() {
   }
 }
 
-bool TimingCalibrator::run_estimate(double& eps, double& var) const {
-  if (n_ < 10 || t_last_ - t0_ < config_.min_run_s) return false;
-  const double mean_w = a_[0][2] / n_;
-  const double var_w = a_[2][2] / n_ - mean_w * mean_w;
-  if (!(var_w > config_.min_rate_spread * config_.min_rate_spread)) return false;
-  Eigen::Matrix3d a;
-  Eigen::Vector3d b;
-  for (int i = 0; i < 3; ++i) {
-    b(i) = b_[i];
-    for (int j = 0; j < 3; ++j) a(i, j) = a_[i][j];
-  }
-  Eigen::LDLT<Eigen::Matrix3d> ldlt(a);
-  if (ldlt.info() != Eigen::Success) return false;
-  const Eigen::Vector3d p = ldlt.solve(b);
-  const double rss = std::max(yy_ - p.dot(b), 0.0);
-  const double sigma2 = rss / std::max(n_ - 3, 1);
-  const Eigen::Matrix3d cov = ldlt.solve(Eigen::Matrix3d::Identity()) * sigma2;
-  eps = -p(2);
-  var = cov(2, 2);
-  return std::isfinite(eps) && var > 0;
-}
-
-void TimingCalibrator::end_run() {
+void TimingCalibrator::end_run(const PhaseOf& phase_of) {
   in_run_ = false;
   double eps = 0, var = 0;
-  if (run_estimate(eps, var)) {
+  if (run_estimate(run_, run_head_, phase_of, eps, var)) {
     info_ += 1.0 / var;
     weighted_ += eps / var;
     ++runs_used_;
+    // Kept (in time order) for re-evaluation with a better iron calibration later.
+    Run r;
+    r.samples.reserve(run_.size());
+    for (std::size_t i = 0; i < run_.size(); ++i) r.samples.push_back(run_[(run_head_ + i) % run_.size()]);
+    closed_.push_back(std::move(r));
+    if (static_cast<int>(closed_.size()) > config_.max_kept_runs) closed_.erase(closed_.begin());
   }
-  n_ = 0;
-  combine();
+  run_.clear();
+  run_head_ = 0;
+  combine(phase_of);
 }
 
 }  // namespace flydar::rate

@@ -11,6 +11,12 @@ using namespace flydar;
 using flydar::rate::TimingCalibrator;
 
 namespace {
+// An undistorted magnetometer: the reading (cos psi, -sin psi) has phase psi.
+const TimingCalibrator::PhaseOf kIdentity = [](double mx, double my, double& phase) {
+  phase = std::atan2(-my, mx);
+  return true;
+};
+
 // Rate steps 3 -> 5 Hz (first order, tau 0.4 s); gyro at 200 Hz (mean over each interval, with a
 // bias); magnetometer phase at the true instant, the model believing it `error_s` later.
 double run(double error_s, double gyro_bias, double phase_noise, int seed) {
@@ -32,16 +38,17 @@ double run(double error_s, double gyro_bias, double phase_noise, int seed) {
     }
     psi_hist.push_back(psi);
     w_hist.push_back(w);
-    cal.on_gyro(t, dt, mean - gyro_bias + 0.002 * n(rng), true);
+    cal.on_gyro(t, dt, mean - gyro_bias + 0.002 * n(rng), true, kIdentity);
     if (k % 2 == 0 && k > 2) {
       const double age_true = 0.0025 + error_s;  // the model says 2.5 ms
       // psi at t - age_true (interpolate within the last interval)
       const double f = age_true / dt;
       const double p = psi_hist[psi_hist.size() - 1] - f * (psi_hist[psi_hist.size() - 1] - psi_hist[psi_hist.size() - 2]);
-      cal.on_mag(t, 0.0025, wrap_pi(p + phase_noise * n(rng)), w);
+      const double ph = p + phase_noise * n(rng);
+      cal.on_mag(t, 0.0025, std::cos(ph), -std::sin(ph), w, 0.0, kIdentity);
     }
   }
-  cal.on_gyro(40.0, dt, 0, false);  // the run ends
+  cal.on_gyro(40.0, dt, 0, false, kIdentity);  // the run ends
   return cal.offset_s();
 }
 }  // namespace
@@ -55,10 +62,11 @@ TEST(TimingCalibrator, AtOneRateItLearnsNothing) {
   TimingCalibrator cal;
   for (int k = 0; k < 4000; ++k) {
     const double t = k * 0.005;
-    cal.on_gyro(t, 0.005, 30.0, true);
-    if (k % 2 == 0) cal.on_mag(t, 0.0025, wrap_pi(30.0 * (t - 0.004)), 30.0);
+    cal.on_gyro(t, 0.005, 30.0, true, kIdentity);
+    const double ph = 30.0 * (t - 0.004);
+    if (k % 2 == 0) cal.on_mag(t, 0.0025, std::cos(ph), -std::sin(ph), 30.0, 0.0, kIdentity);
   }
-  cal.on_gyro(20.0, 0.005, 0, false);
+  cal.on_gyro(20.0, 0.005, 0, false, kIdentity);
   EXPECT_EQ(cal.runs_used(), 0u);
   EXPECT_EQ(cal.offset_s(), 0.0);
   EXPECT_EQ(cal.variance_s2(1e-6), 1e-6);

@@ -70,6 +70,7 @@ struct QuadratureTrackerConfig {
   double phase_noise_floor_rad = 0.002; // lower bound of the per-sample phase noise
   double timing_walk = 1e-5;            // random walk of the magnetometer timing offset, s/sqrt(s)
   double mag_latency_sd_s = 0.5e-3;     // unknown measurement-to-delivery latency of the magnetometer, 1 sigma
+  double timing_max_rate_change = 5.0;  // rad/s^2: faster rate changes are not used to measure the timing
   bool use_centripetal = true;          // use the accelerometer's centripetal acceleration
   double accel_range_m_s2 = 156.9;      // +-16 g: readings near it are not used
   double accel_noise_m_s2 = 0.03;       // lower bound of the centripetal measurement noise
@@ -119,7 +120,7 @@ class QuadratureTracker final : public Estimator {
   void note_innovation(double nis, double t);
   void update_gyro(double t, double interval);
   void update_centripetal(const ImuInput& s, double t);
-  void update_mag(double t, double phase, const MagTiming::Estimate& when);
+  void update_mag(double t, double phase, double mx, double my, const MagTiming::Estimate& when);
   void rebase_phase(double phase, double age, double age_var);
 
   QuadratureTrackerConfig config_;
@@ -127,6 +128,8 @@ class QuadratureTracker final : public Estimator {
   MagTiming timing_;
   CentripetalModel centripetal_;
   TimingCalibrator calib_;
+  TimingCalibrator::PhaseOf phase_of_;
+  std::uint64_t next_refresh_fits_ = 16;
   NorthCrossings north_;
 
   bool have_t0_ = false;

@@ -10,53 +10,69 @@
 //     y = -c - d t - w eps      (c: heading offset of the run, d: residual gyro bias)
 // and a least-squares fit of y on [1, t, w] over each stretch of trusted gyro (a "run") gives
 // eps with its variance. Runs are combined by inverse-variance weighting; a run whose rate hardly
-// changed contributes nothing. This is the identification of a time offset between two sensors
-// from their motion, as in camera-IMU temporal calibration (e.g. Furgale, Rehder, Siegwart,
-// "Unified temporal and spatial calibration for multi-sensor systems", IROS 2013), reduced to one
-// axis and one unknown.
+// changed contributes nothing. The raw magnetometer readings of a run are kept, and their phases
+// computed with the latest iron calibration whenever the run is evaluated, so a spin-up that
+// happened while the calibration was still young is still usable. This is the identification of
+// a time offset between two sensors from their motion, as in camera-IMU temporal calibration
+// (e.g. Furgale, Rehder, Siegwart, "Unified temporal and spatial calibration for multi-sensor
+// systems", IROS 2013), reduced to one axis and one unknown.
 #include <cstdint>
+#include <functional>
+#include <vector>
 
 namespace flydar::rate {
 
 struct TimingCalibratorConfig {
   double min_run_s = 0.3;       // shorter runs are ignored
   double min_rate_spread = 1.0; // rad/s: a run must change its rate by this much (std) to count
+  int max_run_samples = 4096;   // magnetometer samples kept per run (the oldest are dropped)
+  int evaluate_every = 200;     // magnetometer samples between evaluations of the current run
+  int max_kept_runs = 8;        // closed runs kept for re-evaluation
 };
 
 class TimingCalibrator {
  public:
+  // Phase (heading) of a raw magnetometer reading with the current iron calibration; false if
+  // there is none yet.
+  using PhaseOf = std::function<bool(double mx, double my, double& phase)>;
+
   explicit TimingCalibrator(const TimingCalibratorConfig& config = {});
-  // Every IMU sample: the gyro (if trusted) integrates the heading; dt since the previous sample.
-  void on_gyro(double t, double dt, double w, bool trusted);
-  // A magnetometer phase at model instant t - age (t: the IMU sample carrying it), gyro trusted.
-  // model_range: the sample-instant model's uncertainty; when it narrows the model's instants
-  // move, and a run spanning that is discarded (its errors would follow the rate's trend).
-  void on_mag(double t, double age, double phase, double w, double model_range = 0);
-  // Combined estimate (0 until a run counted; the current run is folded in every 100 samples)
-  // and its variance (prior_var until then).
+  // Every IMU sample: the gyro (if trusted) integrates the heading; dt since the previous sample;
+  // w the gyro's mean rate over that interval.
+  void on_gyro(double t, double dt, double w, bool trusted, const PhaseOf& phase_of);
+  // A raw magnetometer reading at model instant t - age (t: the IMU sample carrying it), with
+  // the tracked rate w. model_range: the sample-instant model's uncertainty; when it narrows the
+  // model's instants move, and a run spanning that starts again.
+  void on_mag(double t, double age, double mx, double my, double w, double model_range, const PhaseOf& phase_of);
+  // Re-evaluates every kept run with the current iron calibration (call when it has improved).
+  void refresh(const PhaseOf& phase_of);
+  // Combined estimate (0 until a run counted) and its variance (prior_var until then).
   double offset_s() const { return offset_; }
   double variance_s2(double prior_var) const;
   std::uint64_t runs_used() const { return runs_used_; }
   void reset();
 
  private:
-  void end_run();
-  // The current run's estimate (false if it does not count yet).
-  bool run_estimate(double& eps, double& var) const;
-  void combine();
+  struct Sample {
+    double t, age, mx, my, w, gyro_heading;
+  };
+  struct Run {
+    std::vector<Sample> samples;  // in time order
+  };
+  void end_run(const PhaseOf& phase_of);
+  bool run_estimate(const std::vector<Sample>& run, std::size_t head, const PhaseOf& phase_of, double& eps,
+                    double& var) const;
+  void combine(const PhaseOf& phase_of);
+
   TimingCalibratorConfig config_;
   bool in_run_ = false;
-  double run_start_ = 0, t0_ = 0;
-  double heading_ = 0;       // gyro-integrated heading in the run
-  double last_y_ = 0;
-  bool have_y_ = false;
-  double g_ = 0;             // latest gyro (rate over the last IMU interval)
-  // Normal equations of y on [1, t, w].
-  double a_[3][3] = {}, b_[3] = {}, yy_ = 0;
-  int n_ = 0;
-  double t_last_ = 0;
+  double heading_ = 0;  // gyro-integrated heading in the run
+  double g_ = 0;        // latest gyro (mean rate over the last IMU interval)
   double run_range_ = 0;
-  double info_ = 0, weighted_ = 0;  // sum 1/var, sum eps/var over closed runs
+  std::vector<Sample> run_;
+  std::size_t run_head_ = 0;  // ring start once full
+  std::vector<Run> closed_;          // kept closed runs (newest last)
+  double info_ = 0, weighted_ = 0;  // closed runs: sum 1/var, sum eps/var
   double total_info_ = 0;           // including the current run
   double offset_ = 0;
   std::uint64_t runs_used_ = 0;
