@@ -34,9 +34,16 @@ struct Run {
 
 RateEstimatorConfig g_config;
 
-Run run(Method m, const bench::Scenario& s, bool keep_outputs) {
+// The variants measured: the paper's EKF, the project's estimator, and the project's estimator
+// without the accelerometer (magnetometer + gyro only: the like-for-like comparison with the
+// magnetometer's Cramér-Rao bound).
+enum class Variant { Paper, Own, OwnMag };
+const char* name_of(Variant v) { return v == Variant::Paper ? "paper" : v == Variant::Own ? "own" : "own, no accel"; }
+
+Run run(Variant v, const bench::Scenario& s, bool keep_outputs) {
   RateEstimatorConfig c = g_config;
-  c.method = m;
+  c.method = v == Variant::Paper ? Method::Paper : Method::Own;
+  if (v == Variant::OwnMag) c.own.use_centripetal = false;
   auto est = make_estimator(c);
   TickDriver d(*est, c.tick_hz);
   Run r;
@@ -115,33 +122,40 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string name : {"rig", "hover", "survey"}) {
     if (!only.empty() && name != only) continue;
-    std::map<Method, std::vector<eval::Metrics>> all;
+    std::map<Variant, std::vector<eval::Metrics>> all;
     double crb1 = 0, crb2 = 0;
     for (int seed = 1; seed <= seeds; ++seed) {
       bench::ScenarioOptions so;
       so.seed = static_cast<std::uint64_t>(seed);
       so.synthetic = synthetic;
-      const auto s = bench::make_scenario(name, so);
+      bench::Scenario s;
+      try {
+        s = bench::make_scenario(name, so);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s seed %d skipped: %s\n", name.c_str(), seed, e.what());
+        continue;
+      }
       crb1 = eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 1);
       crb2 = eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 2);
       const bool keep = !write_dir.empty() && seed == 1;
-      const Run paper = run(Method::Paper, s, keep);
-      const Run own = run(Method::Own, s, keep);
-      all[Method::Paper].push_back(eval::compute_metrics(paper.series, s.truth, scored(s)));
-      all[Method::Own].push_back(eval::compute_metrics(own.series, s.truth, scored(s)));
+      const Run paper = run(Variant::Paper, s, keep);
+      const Run own = run(Variant::Own, s, keep);
+      all[Variant::Paper].push_back(eval::compute_metrics(paper.series, s.truth, scored(s)));
+      all[Variant::Own].push_back(eval::compute_metrics(own.series, s.truth, scored(s)));
+      all[Variant::OwnMag].push_back(eval::compute_metrics(run(Variant::OwnMag, s, false).series, s.truth, scored(s)));
       if (keep) write_files(write_dir + "/" + name, s, paper, own);
     }
-    for (Method m : {Method::Paper, Method::Own}) {
+    for (Variant m : {Variant::Paper, Variant::Own, Variant::OwnMag}) {
       const auto& v = all[m];
       auto med = [&](auto f) {
         std::vector<double> x;
         for (const auto& e : v) x.push_back(f(e));
         return median(x);
       };
-      const double bound = m == Method::Paper ? crb1 : crb2;
+      const double bound = m == Variant::Paper ? crb1 : crb2;
       const double std_hz = med([](const eval::Metrics& e) { return e.steady_std_hz; });
       std::printf("| %s | %s | %.4f | %.3f | %.4f | %.4f | %.5f | %.2f | %.3f | %.2f | %.1f%% |\n", name.c_str(),
-                  to_string(m), med([](const eval::Metrics& e) { return e.rms_rate_hz; }),
+                  name_of(m), med([](const eval::Metrics& e) { return e.rms_rate_hz; }),
                   med([](const eval::Metrics& e) { return e.max_abs_rate_hz; }),
                   med([](const eval::Metrics& e) { return e.steady_rms_hz; }), std_hz, bound, std_hz / bound,
                   med([](const eval::Metrics& e) { return e.settling_median_s; }),
@@ -151,25 +165,27 @@ int main(int argc, char** argv) {
   }
   std::printf("\nScored from 3 s after the spin-up command until the spin-down command; first lock ~1 s after spin-up.\n");
   std::printf("\nCRB: frequency bound for a 1 s window at the magnetometer's rate, noise and horizontal amplitude;"
-              " one axis for paper (it measures m_x), two for own.\n");
+              " one axis for paper (it measures m_x), two for own. It bounds magnetometer-only estimators: own also"
+              " measures the rate with the accelerometer, so its ratio can fall below 1; 'own, no accel' is the"
+              " like-for-like row.\n");
 
   if (no_sweep) return 0;
   std::printf("\n## Magnetometer rate and noise sweep (rig)\n\n");
-  std::printf("| mag rate (Hz) | noise (mG) | paper RMS (Hz) | own RMS (Hz) | paper steady std | own steady std |"
-              " own CRB 1 s | own tracking |\n|---|---|---|---|---|---|---|---|\n");
+  std::printf("| mag rate (Hz) | noise (mG) | paper RMS (Hz) | own RMS (Hz) | own, no accel RMS (Hz) | paper steady std |"
+              " own steady std | own, no accel steady std | CRB 1 s (2 axes) |\n|---|---|---|---|---|---|---|---|---|\n");
   for (double hz : {50.0, 100.0, 150.0}) {
-    for (double k : {1.0, 3.0, 10.0}) {
+    for (double k : {1.0, 3.0, 10.0, 30.0}) {
       bench::ScenarioOptions so;
       so.mag_hz = hz;
       so.noise_scale = k;
       so.synthetic = synthetic;
       const auto s = bench::make_scenario("rig", so);
-      const auto mp = eval::compute_metrics(run(Method::Paper, s, false).series, s.truth, scored(s));
-      const auto mo = eval::compute_metrics(run(Method::Own, s, false).series, s.truth, scored(s));
-      std::printf("| %.0f | %.1f | %.4f | %.4f | %.4f | %.4f | %.5f | %.1f%% |\n", hz, s.mag_noise_g * 1e3,
-                  mp.rms_rate_hz, mo.rms_rate_hz, mp.steady_std_hz, mo.steady_std_hz,
-                  eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 2),
-                  100 * mo.tracking_fraction);
+      const auto mp = eval::compute_metrics(run(Variant::Paper, s, false).series, s.truth, scored(s));
+      const auto mo = eval::compute_metrics(run(Variant::Own, s, false).series, s.truth, scored(s));
+      const auto mm = eval::compute_metrics(run(Variant::OwnMag, s, false).series, s.truth, scored(s));
+      std::printf("| %.0f | %.1f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.5f |\n", hz, s.mag_noise_g * 1e3,
+                  mp.rms_rate_hz, mo.rms_rate_hz, mm.rms_rate_hz, mp.steady_std_hz, mo.steady_std_hz, mm.steady_std_hz,
+                  eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 2));
     }
   }
   return 0;

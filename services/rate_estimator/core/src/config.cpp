@@ -57,7 +57,9 @@ void load(ConfigMap& map, RateEstimatorConfig& c) {
       .get("refit_every", q.iron.refit_every, 1, 100000)
       .get("min_samples", q.iron.min_samples, 6, 64)
       .get("coverage_bins", q.iron.coverage_bins, 4, 64)
-      .get("min_coverage", q.iron.min_coverage, 0.0, 1.0);
+      .get("min_coverage", q.iron.min_coverage, 0.0, 1.0)
+      .get("min_radius_g", q.iron.min_radius_g, 0.0, 10.0)
+      .get("max_scatter", q.iron.max_scatter, 0.0, 10.0);
   ConfigMap timing = o.section("timing");
   timing.get("min_events", q.timing.min_events, 3, 100000)
       .get("period_span", q.timing.period_span, 1e-6, 0.5)

@@ -80,6 +80,19 @@ bool IronCalibration::first_fit() {
     valid_ = false;
     return false;
   }
+  // A body at rest gives a blob of noise that "covers" every angle around its own centre: the
+  // Earth's horizontal field is a circle of 0.1-0.5 G traced cleanly.
+  double scatter = 0;
+  for (std::size_t i = 0; i < buf_n_; ++i) {
+    double ux = 0, uy = 0;
+    apply(buf_x_[i], buf_y_[i], ux, uy);
+    scatter += std::pow(std::hypot(ux, uy) - 1.0, 2);
+  }
+  scatter = std::sqrt(scatter / static_cast<double>(buf_n_));
+  if (radius_ < config_.min_radius_g || scatter > config_.max_scatter) {
+    valid_ = false;
+    return false;
+  }
   // Re-centre the accumulation on the fitted centre, at the fitted size.
   ref_x_ = cx_;
   ref_y_ = cy_;

@@ -96,6 +96,7 @@ MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
   const double lo = prev_t_, hi = t_s;
   prev_t_ = t_s;
   fresh_fraction_ += 0.02 * ((mag_fresh ? 1.0 : 0.0) - fresh_fraction_);
+  interval_mean_ = interval_mean_ > 0 ? interval_mean_ + 0.02 * ((hi - lo) - interval_mean_) : hi - lo;
   if (!mag_fresh) return {};
   const double len = hi - lo;
   const Estimate fallback{0.5 * len, len * len / 12.0, false, len};
@@ -105,19 +106,28 @@ MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
   }
 
   if (poly_.empty()) {
-    // Number by the mean spacing so far (consecutive unless a reading was clearly skipped).
+    // Number the events. A magnetometer slower than the IMU puts at most one sample in each IMU
+    // interval, so consecutive fresh events are consecutive samples unless more than a period plus
+    // an interval separates them (a lost sample). The period is guessed from how often messages
+    // are fresh (rate_mag = fresh fraction x rate_imu).
     std::int64_t index = 0;
     if (!seed_.empty()) {
       const Event& last = seed_.back();
-      const double last_mid = 0.5 * (last.lo + last.hi), mid = 0.5 * (lo + hi);
-      const double mean = seed_.size() > 1 ? (last_mid - 0.5 * (seed_.front().lo + seed_.front().hi)) /
-                                                 static_cast<double>(last.index - seed_.front().index)
-                                           : mid - last_mid;
-      index = last.index + std::max<std::int64_t>(1, std::llround((mid - last_mid) / mean));
+      const double spacing = hi - last.hi;
+      const double period_guess = interval_mean_ / std::max(fresh_fraction_, 1e-3);
+      index = last.index + (spacing < period_guess + 1.1 * interval_mean_
+                                ? 1
+                                : std::max<std::int64_t>(1, std::llround(spacing / period_guess)));
     }
     seed_.push_back({index, lo, hi});
     last_index_ = index;
     if (static_cast<int>(seed_.size()) >= config_.min_events) start_polygon();
+    // The grid's period must agree with the fresh fraction: a wrong numbering can make a grid at the
+    // IMU's own period look consistent.
+    if (!poly_.empty()) {
+      const double guess = interval_mean_ / std::max(fresh_fraction_, 1e-3);
+      if (std::abs(period_s() - guess) > 0.15 * guess) restart();
+    }
     return fallback;
   }
 

@@ -253,12 +253,10 @@ void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
 }
 
 void QuadratureTracker::update_mag(double t, double phase, double mx, double my, const MagTiming::Estimate& when) {
-  if (timing_.generation() != timing_generation_) {
-    // The timing model (re)started: its instants moved; take the heading from this sample.
-    rebase_phase(phase, when.age_s + applied_offset_, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);
-    count_event("timing_rebase");
-    return;
-  }
+  // The timing model (re)started: its instants may have moved. If this sample no longer fits,
+  // take the heading from it (below); otherwise carry on.
+  const bool timing_restarted = timing_.generation() != timing_generation_;
+  timing_generation_ = timing_.generation();
   // The timing offset measured against the gyro (timing_calibrator.hpp) is applied to every
   // sample; d is what remains unknown of it, a "consider" parameter with the calibrator's variance.
   // (Not while the rate changes violently, a spin-up: second-order errors of the gyro-integrated
@@ -307,6 +305,11 @@ void QuadratureTracker::update_mag(double t, double phase, double mx, double my,
   const double per_sample = when.from_grid ? timing_.jitter_s() * timing_.jitter_s() / 3.0 : when.var_s2;
   const double nis = update(innovation, h, noise * noise + w * w * per_sample);
   if (nis > config_.gate_sigma * config_.gate_sigma) {
+    if (timing_restarted) {
+      rebase_phase(phase, when.age_s + applied_offset_, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);
+      count_event("timing_rebase");
+      return;
+    }
     count_event("mag_gated");
     if (++outliers_ > config_.max_outliers) lose("lock_lost");
     return;
@@ -384,8 +387,11 @@ void QuadratureTracker::acquire(double t, double phase, double age, double age_v
   std::sort(rates.begin(), rates.end());
   const double spread = rates.back() - rates.front();
   double w = rates[rates.size() / 2];
-  if (spread > 0.5 * kTwoPi) return;  // not yet consistent (the calibration may still be settling)
   const double mean_dt = dt_sum / static_cast<double>(rates.size());
+  // Consistent enough? (The phase noise makes each increment's rate uncertain by sqrt(2) sigma / dt;
+  // a trusted gyro does not need the increments to agree, only to pick the alias.)
+  const double tolerance = std::max(0.5 * kTwoPi, 8.0 * std::sqrt(2.0) * phase_noise_rad() / mean_dt);
+  if (saturated_ && spread > tolerance) return;
   const double alias = kTwoPi / mean_dt;  // one extra turn per sample
 
   // A trusted gyro gives the rate (the increments only confirm it: one alias must agree); a
@@ -396,6 +402,8 @@ void QuadratureTracker::acquire(double t, double phase, double age, double age_v
     const double n = std::round((wg - w) / alias);
     if (std::abs(w + n * alias - wg) < 3.0 + spread) {
       w = wg;
+    } else if (spread > tolerance) {
+      w = wg;  // the increments are too noisy to say anything: the gyro alone
     } else {
       count_event("gyro_inconsistent");
     }

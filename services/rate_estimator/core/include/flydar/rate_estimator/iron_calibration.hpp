@@ -28,6 +28,8 @@ struct IronCalibrationConfig {
   int min_samples = 32;            // before the first fit
   int coverage_bins = 16;          // angular bins around the ellipse...
   double min_coverage = 0.8;       // ...of which this fraction must hold recent samples
+  double min_radius_g = 0.08;      // a first fit smaller than this is noise, not the Earth's field
+  double max_scatter = 0.25;       // nor is one whose samples stray more than this (of the radius)
 };
 
 class IronCalibration {

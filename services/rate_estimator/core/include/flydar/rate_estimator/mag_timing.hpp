@@ -68,7 +68,8 @@ class MagTiming {
   MagTimingConfig config_;
   bool have_prev_ = false;
   double prev_t_ = 0;
-  double fresh_fraction_ = 0;
+  double fresh_fraction_ = 0.5;  // start between dense and sparse; converges in ~50 messages
+  double interval_mean_ = 0;
   std::vector<Event> seed_;       // events before the polygon starts
   std::int64_t ref_index_ = 0;    // i0
   std::int64_t last_index_ = 0;
