@@ -1,0 +1,167 @@
+#include "flydar/rate_estimator/mag_timing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace flydar::rate {
+
+MagTiming::MagTiming(const MagTimingConfig& config) : config_(config) {}
+
+void MagTiming::reset() {
+  const auto r = restarts_;
+  const auto g = generation_;
+  *this = MagTiming(config_);
+  restarts_ = r;
+  generation_ = g + 1;
+}
+
+void MagTiming::restart() {
+  seed_.clear();
+  poly_.clear();
+  have_centre_ = false;
+  ++restarts_;
+  ++generation_;
+}
+
+double MagTiming::period_s() const {
+  if (poly_.empty()) return 0;
+  double s = 0;
+  for (const auto& v : poly_) s += v.period;
+  return s / static_cast<double>(poly_.size());
+}
+
+bool MagTiming::clip_half_plane(double a, double b, double c) {
+  scratch_.clear();
+  const std::size_t n = poly_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vertex& p = poly_[i];
+    const Vertex& q = poly_[(i + 1) % n];
+    const double fp = a * p.period + b * p.offset - c;
+    const double fq = a * q.period + b * q.offset - c;
+    if (fp <= 0) scratch_.push_back(p);
+    if ((fp < 0 && fq > 0) || (fp > 0 && fq < 0)) {
+      const double s = fp / (fp - fq);
+      scratch_.push_back({p.period + s * (q.period - p.period), p.offset + s * (q.offset - p.offset)});
+    }
+  }
+  poly_.swap(scratch_);
+  return poly_.size() >= 3;
+}
+
+// Event i: lo < offset + (i - i0) * period <= hi.
+bool MagTiming::clip(const Event& e) {
+  const double k = static_cast<double>(e.index - ref_index_);
+  const double j = config_.jitter_s;
+  return clip_half_plane(k, 1.0, e.hi + j) && clip_half_plane(-k, -1.0, -(e.lo - j));
+}
+
+void MagTiming::instant_range(std::int64_t index, double& lo, double& hi) const {
+  const double k = static_cast<double>(index - ref_index_);
+  lo = std::numeric_limits<double>::infinity();
+  hi = -lo;
+  for (const auto& v : poly_) {
+    const double t = v.offset + k * v.period;
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+}
+
+void MagTiming::start_polygon() {
+  const Event& a = seed_.front();
+  const Event& b = seed_.back();
+  const double guess = (0.5 * (b.lo + b.hi) - 0.5 * (a.lo + a.hi)) / static_cast<double>(b.index - a.index);
+  ref_index_ = a.index;
+  const double j = config_.jitter_s;
+  poly_ = {{guess * (1 - config_.period_span), a.lo - j},
+           {guess * (1 + config_.period_span), a.lo - j},
+           {guess * (1 + config_.period_span), a.hi + j},
+           {guess * (1 - config_.period_span), a.hi + j}};
+  for (const Event& e : seed_) {
+    if (!clip(e)) {
+      restart();
+      return;
+    }
+  }
+  start_t_ = a.lo;
+  ++generation_;
+}
+
+MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
+  if (!have_prev_) {
+    have_prev_ = true;
+    prev_t_ = t_s;
+    return {0.0, 1e-5, false};  // no interval yet: a few milliseconds of doubt
+  }
+  const double lo = prev_t_, hi = t_s;
+  prev_t_ = t_s;
+  fresh_fraction_ += 0.02 * ((mag_fresh ? 1.0 : 0.0) - fresh_fraction_);
+  interval_mean_ = interval_mean_ > 0 ? interval_mean_ + 0.02 * ((hi - lo) - interval_mean_) : hi - lo;
+  if (!mag_fresh) return {};
+  const double len = hi - lo;
+  const Estimate fallback{0.5 * len, len * len / 12.0, false, len};
+  if (fresh_fraction_ > config_.dense_fraction) {
+    if (!seed_.empty() || !poly_.empty()) restart();
+    return fallback;
+  }
+
+  if (poly_.empty()) {
+    // Number the events. A magnetometer slower than the IMU puts at most one sample in each IMU
+    // interval, so consecutive fresh events are consecutive samples unless more than a period plus
+    // an interval separates them (a lost sample). The period is guessed from how often messages
+    // are fresh (rate_mag = fresh fraction x rate_imu).
+    std::int64_t index = 0;
+    if (!seed_.empty()) {
+      const Event& last = seed_.back();
+      const double spacing = hi - last.hi;
+      const double period_guess = interval_mean_ / std::max(fresh_fraction_, 1e-3);
+      index = last.index + (spacing < period_guess + 1.1 * interval_mean_
+                                ? 1
+                                : std::max<std::int64_t>(1, std::llround(spacing / period_guess)));
+    }
+    seed_.push_back({index, lo, hi});
+    last_index_ = index;
+    if (static_cast<int>(seed_.size()) >= config_.min_events) start_polygon();
+    // The grid's period must agree with the fresh fraction: a wrong numbering can make a grid at the
+    // IMU's own period look consistent.
+    if (!poly_.empty()) {
+      const double guess = interval_mean_ / std::max(fresh_fraction_, 1e-3);
+      if (std::abs(period_s() - guess) > 0.15 * guess) restart();
+    }
+    return fallback;
+  }
+
+  // Number by the grid.
+  double glo = 0, ghi = 0;
+  instant_range(last_index_ + 1, glo, ghi);
+  const double period = period_s();
+  const double next = 0.5 * (glo + ghi);
+  const std::int64_t index = last_index_ + 1 + std::max<std::int64_t>(0, std::llround((hi - next) / period - 0.5));
+  const Event e{index, lo, hi};
+  const double step = period_s() * static_cast<double>(index - last_index_);
+  if (!clip(e) || t_s - start_t_ > config_.max_history_s) {
+    // Inconsistent with everything so far: start again from this event.
+    restart();
+    seed_.push_back({0, lo, hi});
+    last_index_ = 0;
+    return fallback;
+  }
+  last_index_ = index;
+  instant_range(index, glo, ghi);
+  Estimate est;
+  const double centre = 0.5 * (glo + ghi);
+  est.age_s = std::clamp(t_s - centre, -config_.jitter_s, len + config_.jitter_s);
+  // The range is at least the jitter allowance wide; within the message interval it cannot be wider.
+  const double width = std::min(ghi - glo, len + 2 * config_.jitter_s);
+  est.var_s2 = width * width / 12.0;
+  est.range_s = width;
+  // The centre's departure from a regular advance since the previous event: how far the estimate of
+  // the grid moved (the true instants advance by the period; jitter aside).
+  est.shift_s = have_centre_ ? centre - last_centre_ - step : 0.0;
+  last_centre_ = centre;
+  have_centre_ = true;
+  est.from_grid = true;
+  return est;
+}
+
+}  // namespace flydar::rate

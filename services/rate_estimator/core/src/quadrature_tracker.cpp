@@ -1,0 +1,499 @@
+#include "flydar/rate_estimator/quadrature_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "flydar/common/frames.hpp"
+#include "flydar/common/time.hpp"
+
+namespace flydar::rate {
+namespace {
+// Fast paths of the angle wraps (the arguments are almost always in range already).
+inline double wrap_pi_fast(double a) { return (a > -kPi && a <= kPi) ? a : wrap_pi(a); }
+inline double wrap_2pi_fast(double a) { return (a >= 0 && a < kTwoPi) ? a : wrap_2pi(a); }
+enum : int { kPsi = 0, kW = 1, kC = 2, kB = 3, kD = 4, kE = 5, kGc = 6, kGs = 7 };
+}
+
+QuadratureTracker::QuadratureTracker(const QuadratureTrackerConfig& config)
+    : config_(config), iron_(config.iron), timing_(config.timing), centripetal_(config.centripetal) {
+  // The timing calibrator re-computes phases of stored readings with the current iron fit.
+  phase_of_ = [this](double mx, double my, double& phase) {
+    if (!iron_.valid()) return false;
+    double ux = 0, uy = 0;
+    iron_.apply(mx, my, ux, uy);
+    phase = std::atan2(-uy, ux);
+    return true;
+  };
+  reset();
+}
+
+void QuadratureTracker::reset() {
+  iron_.reset();
+  timing_.reset();
+  centripetal_.reset();
+  calib_.reset();
+  next_refresh_fits_ = 16;
+  applied_offset_ = 0;
+  north_.reset();
+  have_t0_ = false;
+  t_ = 0;
+  last_mag_t_ = last_imu_t_ = -1e9;
+  saturated_ = false;
+  running_ = false;
+  state_ = State::Initialising;
+  for (auto& v : x_) v = 0;
+  for (auto& row : p_)
+    for (auto& v : row) v = 0;
+  radial_var_ = 0.05 * 0.05;
+  accel_var_ = 1.0;
+  have_bias_ = false;
+  timing_generation_ = timing_.generation();
+  acq_.clear();
+}
+
+double QuadratureTracker::phase_noise_rad() const {
+  return std::sqrt(std::max(radial_var_, config_.phase_noise_floor_rad * config_.phase_noise_floor_rad));
+}
+
+double QuadratureTracker::accel_noise_m_s2() const {
+  return std::sqrt(std::max(accel_var_, config_.accel_noise_m_s2 * config_.accel_noise_m_s2));
+}
+
+void QuadratureTracker::predict(double dt) {
+  if (dt <= 0) return;
+  // First-order rate response towards the target c:  w(t+dt) = c + (w - c) beta.
+  const double tau = config_.rate_time_constant_s;
+  const double beta = std::exp(-dt / tau);
+  const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
+  x_[kPsi] = wrap_2pi_fast(x_[kPsi] + f01 * x_[kW] + f02 * x_[kC]);  // kept in [0, 2 pi)
+  x_[kW] = f11 * x_[kW] + f12 * x_[kC];
+  // P = F P F' + Q; F is the identity except rows psi and w.
+  for (int j = 0; j < kN; ++j) {
+    const double r0 = p_[0][j] + f01 * p_[1][j] + f02 * p_[2][j];
+    const double r1 = f11 * p_[1][j] + f12 * p_[2][j];
+    p_[0][j] = r0;
+    p_[1][j] = r1;
+  }
+  for (int i = 0; i < kN; ++i) {
+    const double c0 = p_[i][0] + f01 * p_[i][1] + f02 * p_[i][2];
+    const double c1 = f11 * p_[i][1] + f12 * p_[i][2];
+    p_[i][0] = c0;
+    p_[i][1] = c1;
+  }
+  // The target walks (a Wiener process of intensity sigma^2); through the first-order response
+  // it reaches w and psi as its first and second integrals / tau (dt << tau).
+  const double sigma = t_ < manoeuvre_until_ ? config_.target_walk_manoeuvre : config_.target_walk;
+  const double q = sigma * sigma;
+  const double dt2 = dt * dt, dt3 = dt2 * dt, it = 1.0 / tau;
+  p_[2][2] += q * dt;
+  p_[1][2] += q * dt2 / 2.0 * it;
+  p_[1][1] += q * dt3 / 3.0 * it * it;
+  p_[0][2] += q * dt3 / 6.0 * it;
+  p_[0][1] += q * dt2 * dt2 / 8.0 * it * it;
+  p_[0][0] += q * dt3 * dt2 / 20.0 * it * it;
+  p_[2][1] = p_[1][2];
+  p_[2][0] = p_[0][2];
+  p_[1][0] = p_[0][1];
+  p_[kB][kB] += config_.gyro_bias_walk * config_.gyro_bias_walk * dt;
+  p_[kD][kD] += config_.timing_walk * config_.timing_walk * dt;
+  p_[kE][kE] += config_.centripetal_walk * config_.centripetal_walk * dt;
+  p_[kGc][kGc] += config_.tilt_walk * config_.tilt_walk * dt;
+  p_[kGs][kGs] += config_.tilt_walk * config_.tilt_walk * dt;
+}
+
+double QuadratureTracker::update(double innovation, const double h[kN], double r, int frozen) {
+  // h is sparse (2 to 5 entries): P h' over its non-zero entries only.
+  int nz[kN];
+  int n = 0;
+  for (int j = 0; j < kN; ++j)
+    if (h[j] != 0.0) nz[n++] = j;
+  double ph[kN];
+  double s = r;
+  for (int i = 0; i < kN; ++i) {
+    double v = 0;
+    for (int k = 0; k < n; ++k) v += p_[i][nz[k]] * h[nz[k]];
+    ph[i] = v;
+  }
+  for (int k = 0; k < n; ++k) s += h[nz[k]] * ph[nz[k]];
+  if (!(s > 0) || !std::isfinite(innovation)) {
+    count_event("numerical");
+    return 1e12;
+  }
+  const double nis = innovation * innovation / s;
+  if (nis > config_.gate_sigma * config_.gate_sigma) return nis;
+  // Gain; the timing offset d is a "consider" parameter in every update (its uncertainty is in s,
+  // it is never corrected, its cross-covariances are: P' = P - K v' - v K' + K s K', v = P h');
+  // `frozen` may name one more.
+  double k[kN];
+  for (int i = 0; i < kN; ++i) k[i] = (i == frozen || i == kD) ? 0.0 : ph[i] / s;
+  for (int i = 0; i < kN; ++i) x_[i] += k[i] * innovation;
+  for (int i = 0; i < kN; ++i) {
+    for (int j = i; j < kN; ++j) p_[i][j] = p_[j][i] = p_[i][j] - k[i] * ph[j] - ph[i] * k[j] + k[i] * k[j] * s;
+  }
+  return nis;
+}
+
+void QuadratureTracker::note_innovation(double nis, double t) {
+  // Clipped, so that one outlier cannot declare a manoeuvre by itself.
+  nis_mean_ += 0.1 * (std::min(nis, 9.0) - nis_mean_);
+  if (nis_mean_ > config_.manoeuvre_nis) manoeuvre_until_ = t + config_.manoeuvre_hold_s;
+}
+
+void QuadratureTracker::lose(const char* why) {
+  count_event(why);
+  running_ = false;
+  state_ = State::Lost;
+  acq_.clear();
+}
+
+void QuadratureTracker::rebase_phase(double phase, double age, double age_var) {
+  // psi = phase + w (age + d): psi and d start correlated, so that later samples at a constant
+  // rate cannot move d along the direction they do not see.
+  const double w = x_[kW];
+  const double noise = phase_noise_rad();
+  const double predicted = x_[kPsi] - w * (age + x_[kD]);
+  x_[kPsi] += wrap_pi(phase - predicted) - w * x_[kD];  // keeps the turn count of psi
+  x_[kD] = 0;
+  for (int i = 0; i < kN; ++i) p_[i][kD] = p_[kD][i] = p_[i][kPsi] = p_[kPsi][i] = 0;
+  p_[kD][kD] = age_var + config_.mag_latency_sd_s * config_.mag_latency_sd_s;
+  p_[kPsi][kPsi] = noise * noise + w * w * p_[kD][kD];
+  p_[kPsi][kD] = p_[kD][kPsi] = w * p_[kD][kD];
+  timing_generation_ = timing_.generation();
+}
+
+bool QuadratureTracker::gyro_usable(const ImuInput& s) {
+  const double range = s.gyro_range_rad_s > 0 ? s.gyro_range_rad_s : config_.gyro_range_rad_s;
+  const double limit = range * (1.0 - config_.gyro_margin);
+  if (s.gyro_clipped || std::abs(s.gyro_z_rad_s) >= limit) return false;
+  if (running_ && state_ == State::Tracking) {
+    // The tracked rate is beyond the range: a reading inside it cannot be true.
+    const double w = x_[kW];
+    if (std::abs(w) > limit + 3.0 * std::sqrt(p_[kW][kW]) + 0.5) {
+      count_event(s.gyro_z_rad_s * w < 0 ? "gyro_inverted" : "gyro_implausible");
+      return false;
+    }
+  }
+  return true;
+}
+
+void QuadratureTracker::update_gyro(double t, double interval) {
+  if (!have_bias_) {
+    x_[kB] = x_[kW] - gyro_;
+    for (int i = 0; i < kN; ++i) p_[i][kB] = p_[kB][i] = p_[i][kW];
+    p_[kB][kB] = p_[kW][kW] + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
+    have_bias_ = true;
+  }
+  // PX4 reports the gyro averaged over the IMU interval: the rate half an interval ago,
+  // w(t - T/2) = w - (T/2) (c - w) / tau.
+  const double k = config_.gyro_averaged ? 0.5 * interval / config_.rate_time_constant_s : 0.0;
+  double h[kN] = {};
+  h[kW] = 1 + k;
+  h[kC] = -k;
+  h[kB] = -1;
+  const double r = config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
+  const double innovation = gyro_ - ((1 + k) * x_[kW] - k * x_[kC] - x_[kB]);
+  double nis = update(innovation, h, r);
+  if (nis > config_.gate_sigma * config_.gate_sigma) {
+    // A gyro inside its range is not wrong (inversion is screened before): the rate moved faster
+    // than the model allowed. Widen the rate and its target by the surprise and take the reading.
+    count_event("gyro_jump");
+    const double add = innovation * innovation;
+    p_[kW][kW] += add;
+    p_[kC][kC] += add;
+    p_[kW][kC] += add;
+    p_[kC][kW] += add;
+    manoeuvre_until_ = t + config_.manoeuvre_hold_s;
+    nis = update(innovation, h, r);
+  }
+  note_innovation(std::min(nis, 9.0), t);
+}
+
+void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
+  const double z = centripetal_.project(s.accel_x, s.accel_y);
+  const double r = centripetal_.radius_m();
+  const double w = x_[kW];
+  const double cp = std::cos(x_[kPsi]), sp = std::sin(x_[kPsi]);
+  double h[kN] = {};
+  // (Not differentiated in psi: the gravity terms are unknown, they must not steer the heading.)
+  h[kW] = 2.0 * r * w;
+  h[kE] = 1.0;
+  h[kGc] = cp;
+  h[kGs] = sp;
+  const double innovation = z - (r * w * w + x_[kE] + x_[kGc] * cp + x_[kGs] * sp);
+  double hph = 0;
+  for (int i = 0; i < kN; ++i)
+    for (int j = 0; j < kN; ++j) hph += h[i] * p_[i][j] * h[j];
+  const double noise = accel_noise_m_s2();
+  double nis = update(innovation, h, noise * noise);
+  if (nis > config_.gate_sigma * config_.gate_sigma) {
+    // Either an outlier (a knock) or the rate jumped. Two surprises in a row with the same sign:
+    // a jump; widen the rate and its target by the implied change and take the reading.
+    const int sign = innovation > 0 ? 1 : -1;
+    accel_surprises_ = (accel_surprise_sign_ == sign) ? accel_surprises_ + 1 : 1;
+    accel_surprise_sign_ = sign;
+    if (accel_surprises_ < 2 || std::abs(h[kW]) < 1e-6) {
+      count_event("accel_gated");
+      return;
+    }
+    count_event("accel_jump");
+    const double dw = innovation / h[kW];
+    const double add = dw * dw;
+    p_[kW][kW] += add;
+    p_[kC][kC] += add;
+    p_[kW][kC] += add;
+    p_[kC][kW] += add;
+    manoeuvre_until_ = t + config_.manoeuvre_hold_s;
+    nis = update(innovation, h, noise * noise);
+  }
+  accel_surprises_ = 0;
+  // Innovation variance minus the state's share estimates the measurement noise.
+  accel_var_ += 0.002 * (std::max(innovation * innovation - hph, 0.0) - accel_var_);
+  note_innovation(nis, t);
+}
+
+void QuadratureTracker::update_mag(double t, double phase, double mx, double my, const MagTiming::Estimate& when) {
+  // The timing model (re)started: its instants may have moved. If this sample no longer fits,
+  // take the heading from it (below); otherwise carry on.
+  const bool timing_restarted = timing_.generation() != timing_generation_;
+  timing_generation_ = timing_.generation();
+  // The timing offset measured against the gyro (timing_calibrator.hpp) is applied to every
+  // sample; d is what remains unknown of it, a "consider" parameter with the calibrator's variance.
+  // (Not while the rate changes violently, a spin-up: second-order errors of the gyro-integrated
+  // heading there would pass for an offset.)
+  const double accel = std::abs(x_[kC] - x_[kW]) / config_.rate_time_constant_s;
+  if (!saturated_ && state_ == State::Tracking && accel < config_.timing_max_rate_change) {
+    calib_.on_mag(t, when.age_s, mx, my, x_[kW], when.range_s, phase_of_);
+  }
+  // As the iron calibration matures (fits 16, 32, 64, ..., then every 1024), earlier runs are
+  // re-evaluated with it.
+  if (iron_.fits() >= next_refresh_fits_) {
+    calib_.refresh(phase_of_);
+    next_refresh_fits_ = next_refresh_fits_ < 1024 ? 2 * next_refresh_fits_ : next_refresh_fits_ + 1024;
+  }
+  const double prior = (when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0) +
+                       config_.mag_latency_sd_s * config_.mag_latency_sd_s;
+  if (std::abs(calib_.offset_s() - applied_offset_) > 10e-6) {
+    const double jump = std::abs(x_[kW] * (calib_.offset_s() - applied_offset_));
+    applied_offset_ = calib_.offset_s();
+    if (jump > 2.0 * phase_noise_rad()) {
+      rebase_phase(phase, when.age_s + applied_offset_, prior);
+      count_event("timing_calibrated");
+    }
+  }
+  const double var_d = calib_.variance_s2(prior);
+  if (p_[kD][kD] > var_d) {
+    const double f = std::sqrt(var_d / p_[kD][kD]);
+    for (int i = 0; i < kN; ++i) {
+      p_[i][kD] *= f;
+      p_[kD][i] *= f;
+    }
+  }
+  const double lag = when.age_s + applied_offset_ + x_[kD];
+  const double w = x_[kW];
+  // psi(t - lag) = psi - w lag + (dw/dt) lag^2 / 2, dw/dt = (c - w) / tau.
+  const double k = 0.5 * lag * lag / config_.rate_time_constant_s;
+  double h[kN] = {};
+  h[kPsi] = 1;
+  h[kW] = -lag - k;
+  h[kC] = k;
+  h[kD] = -w;
+  const double predicted = x_[kPsi] - lag * w + k * (x_[kC] - w);
+  const double innovation = wrap_pi_fast(phase - predicted);
+  const double noise = phase_noise_rad();
+  // The grid's jitter (or, without a grid, the whole interval) is noise of each sample.
+  const double per_sample = when.from_grid ? timing_.jitter_s() * timing_.jitter_s() / 3.0 : when.var_s2;
+  const double nis = update(innovation, h, noise * noise + w * w * per_sample);
+  if (nis > config_.gate_sigma * config_.gate_sigma) {
+    if (timing_restarted) {
+      rebase_phase(phase, when.age_s + applied_offset_, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);
+      count_event("timing_rebase");
+      return;
+    }
+    count_event("mag_gated");
+    if (++outliers_ > config_.max_outliers) lose("lock_lost");
+    return;
+  }
+  outliers_ = 0;
+  note_innovation(nis, t);
+  if (state_ != State::Tracking && ++good_updates_ >= config_.lock_updates) {
+    state_ = State::Tracking;
+    north_.reset();
+    count_event("locked");
+  }
+}
+
+void QuadratureTracker::add_screened(const ImuInput& s) {
+  if (!have_t0_) {
+    have_t0_ = true;
+    t0_ns_ = s.t_ns;
+  }
+  const double t = ns_to_s(s.t_ns - t0_ns_);
+  const MagTiming::Estimate when = timing_.update(t, s.mag_fresh);
+  const double interval = t - last_imu_t_;
+  if (running_ && interval > config_.gap_s) lose("imu_gap");
+  last_imu_t_ = t;
+  if (running_) predict(t - t_);
+  t_ = t;
+
+  gyro_ = s.gyro_z_rad_s;
+  const bool usable = gyro_usable(s);
+  saturated_ = !usable;
+  if (usable && s.gyro_fresh && config_.use_centripetal && s.accel_fresh) {
+    const double w = gyro_ + (have_bias_ ? x_[kB] : 0.0);
+    const double lim = 0.98 * config_.accel_range_m_s2;
+    if (std::abs(w) > hz_to_rad_s(config_.min_spin_hz) && std::abs(s.accel_x) < lim && std::abs(s.accel_y) < lim) {
+      centripetal_.learn(w, s.accel_x, s.accel_y);
+    }
+  }
+  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh && running_ && state_ == State::Tracking, phase_of_);
+  if (running_ && usable && s.gyro_fresh) update_gyro(t, std::min(interval, 0.1));
+  if (running_ && config_.use_centripetal && s.accel_fresh && centripetal_.valid()) {
+    const double lim = 0.98 * config_.accel_range_m_s2;
+    if (std::abs(s.accel_x) < lim && std::abs(s.accel_y) < lim) update_centripetal(s, t);
+  }
+
+  if (!s.mag_fresh) return;
+  if (running_ && t - last_mag_t_ > config_.gap_s) lose("mag_gap");
+  last_mag_t_ = t;
+  if (!running_ || std::abs(x_[kW]) > hz_to_rad_s(config_.min_spin_hz)) iron_.add(s.mag_x, s.mag_y);
+  if (!iron_.valid()) return;
+  double ux = 0, uy = 0;
+  iron_.apply(s.mag_x, s.mag_y, ux, uy);
+  const double radial = std::hypot(ux, uy) - 1.0;
+  const double phase = std::atan2(-uy, ux);
+  if (!running_) {
+    acquire(t, phase, when.age_s, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);
+    return;
+  }
+  radial_var_ += 0.01 * (radial * radial - radial_var_);
+  update_mag(t, phase, s.mag_x, s.mag_y, when);
+}
+
+void QuadratureTracker::acquire(double t, double phase, double age, double age_var) {
+  acq_.push_back({t - age, phase});
+  while (acq_.size() > 6) acq_.pop_front();
+  if (acq_.size() < 5) return;
+
+  // Rate from consecutive phase increments.
+  std::vector<double> rates;
+  double dt_sum = 0;
+  for (std::size_t i = 1; i < acq_.size(); ++i) {
+    const double dt = acq_[i].t - acq_[i - 1].t;
+    if (dt <= 0) return;
+    rates.push_back(wrap_pi(acq_[i].phase - acq_[i - 1].phase) / dt);
+    dt_sum += dt;
+  }
+  std::sort(rates.begin(), rates.end());
+  const double spread = rates.back() - rates.front();
+  double w = rates[rates.size() / 2];
+  const double mean_dt = dt_sum / static_cast<double>(rates.size());
+  // Consistent enough? (The phase noise makes each increment's rate uncertain by sqrt(2) sigma / dt;
+  // a trusted gyro does not need the increments to agree, only to pick the alias.)
+  const double tolerance = std::max(0.5 * kTwoPi, 8.0 * std::sqrt(2.0) * phase_noise_rad() / mean_dt);
+  if (saturated_ && spread > tolerance) return;
+  const double alias = kTwoPi / mean_dt;  // one extra turn per sample
+
+  // A trusted gyro gives the rate (the increments only confirm it: one alias must agree); a
+  // clipped one gives a lower bound that resolves aliasing.
+  const double range = config_.gyro_range_rad_s * (1.0 - config_.gyro_margin);
+  if (!saturated_) {
+    const double wg = gyro_ + (have_bias_ ? x_[kB] : 0.0);
+    const double n = std::round((wg - w) / alias);
+    if (std::abs(w + n * alias - wg) < 3.0 + spread) {
+      w = wg;
+    } else if (spread > tolerance) {
+      w = wg;  // the increments are too noisy to say anything: the gyro alone
+    } else {
+      count_event("gyro_inconsistent");
+    }
+  } else if (gyro_ != 0.0) {
+    const double sign = gyro_ > 0 ? 1.0 : -1.0;
+    while (sign * w < 0.95 * range) w += sign * alias;
+  }
+
+  const double noise = phase_noise_rad();
+  running_ = true;
+  state_ = State::Initialising;
+  const double keep_b = x_[kB], keep_bvar = p_[kB][kB];
+  for (auto& v : x_) v = 0;
+  for (auto& row : p_)
+    for (auto& v : row) v = 0;
+  x_[kW] = w;
+  x_[kC] = w;
+  p_[kW][kW] = std::pow(std::max(spread, 2.0 * noise / mean_dt), 2);
+  p_[kC][kC] = p_[kW][kW] + 1.0;
+  p_[kW][kC] = p_[kC][kW] = p_[kW][kW];
+  if (!saturated_) {
+    // The rate is the gyro's: its uncertainty is the bias's.
+    x_[kB] = have_bias_ ? keep_b : 0.0;
+    const double vb = have_bias_ ? std::max(keep_bvar, 1e-6) : config_.gyro_bias_prior * config_.gyro_bias_prior;
+    have_bias_ = true;
+    p_[kW][kW] = vb + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
+    p_[kC][kC] = p_[kW][kW] + 1.0;
+    p_[kW][kC] = p_[kC][kW] = p_[kW][kW];
+    p_[kB][kB] = vb;
+    p_[kW][kB] = p_[kB][kW] = vb;
+    p_[kC][kB] = p_[kB][kC] = vb;
+  } else {
+    x_[kB] = keep_b;
+    p_[kB][kB] = have_bias_ ? std::max(keep_bvar, 1e-4) : 1.0;
+  }
+  x_[kPsi] = acq_.back().phase + w * (t - acq_.back().t);
+  rebase_phase(phase, age, age_var);
+  p_[kE][kE] = 0.25;
+  p_[kGc][kGc] = p_[kGs][kGs] = 0.25;
+  good_updates_ = 0;
+  outliers_ = 0;
+  nis_mean_ = 1.0;
+  manoeuvre_until_ = t + config_.manoeuvre_hold_s;
+  acq_.clear();
+  count_event("acquired");
+}
+
+RateOutput QuadratureTracker::tick(std::int64_t t_ns) {
+  RateOutput out;
+  out.t_ns = t_ns;
+  out.method = Method::Own;
+  out.gyro_saturated = saturated_;
+  out.gyro_bias_rad_s = x_[kB];
+  const double t = have_t0_ ? ns_to_s(t_ns - t0_ns_) : 0.0;
+  if (running_ && (t - last_mag_t_ > config_.gap_s || t - last_imu_t_ > config_.gap_s)) {
+    lose(t - last_imu_t_ > config_.gap_s ? "imu_gap" : "mag_gap");
+  }
+  if (!running_) {
+    out.state = state_;
+    // Not locked: the gyro if it can be trusted, else the last tracked rate (with a variance that
+    // says how little that is worth).
+    if (!saturated_) {
+      out.rate_rad_s = gyro_ + (have_bias_ ? x_[kB] : 0.0);
+      out.rate_variance = p_[kB][kB] + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
+    } else {
+      out.rate_rad_s = x_[kW];
+      out.rate_variance = p_[kW][kW] + 100.0;
+    }
+    out.heading_variance = kPi * kPi;
+    out.revolution = north_.count();
+    return out;
+  }
+  // Extrapolate to the tick (the prediction step on a copy; the filter is not touched).
+  const double dt = t - t_;
+  const double tau = config_.rate_time_constant_s;
+  const double beta = std::exp(-dt / tau);
+  const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
+  const double psi = x_[kPsi] + f01 * x_[kW] + f02 * x_[kC];
+  const double w = f11 * x_[kW] + f12 * x_[kC];
+  const double var_psi = p_[0][0] + f01 * f01 * p_[1][1] + f02 * f02 * p_[2][2] + 2 * f01 * p_[0][1] +
+                         2 * f02 * p_[0][2] + 2 * f01 * f02 * p_[1][2];
+  const double var_w = f11 * f11 * p_[1][1] + f12 * f12 * p_[2][2] + 2 * f11 * f12 * p_[1][2];
+  out.state = state_;
+  out.rate_rad_s = w;
+  out.rate_variance = var_w;
+  out.heading_rad = wrap_2pi_fast(psi);
+  out.heading_variance = var_psi;
+  out.heading_valid = state_ == State::Tracking;
+  out.revolution = out.heading_valid ? north_.update(out.heading_rad) : north_.count();
+  return out;
+}
+
+}  // namespace flydar::rate
