@@ -1,0 +1,16 @@
+# PCL conversion of a scan, in its own library so PCL's heavy headers stay in one translation unit.
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
+find_package(PCL 1.13 QUIET COMPONENTS common)
+if(NOT PCL_FOUND)
+  message(STATUS "PCL not found: flydar_scan_pcl is not built")
+  return()
+endif()
+flydar_add_library(flydar_scan_pcl SOURCES src/point_cloud.cpp PUBLIC_DEPS flydar_scan_assembler_core)
+target_include_directories(flydar_scan_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(flydar_scan_pcl PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(flydar_scan_pcl PUBLIC ${PCL_LIBRARIES})
+
+flydar_add_gtest(scan_pcl SOURCES src/point_cloud_test.cpp DEPS flydar_scan_pcl)
+if(TARGET test-scan_pcl)
+  target_include_directories(test-scan_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+endif()
