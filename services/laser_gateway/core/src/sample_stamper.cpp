@@ -18,6 +18,15 @@ std::int64_t SampleStamper::device_ns(std::uint64_t index) const {
   return static_cast<std::int64_t>(std::llround(static_cast<double>(index) * period_ns_));
 }
 
+double SampleStamper::min_latency_ns() const {
+  if (config_.min_latency_s >= 0) return config_.min_latency_s * 1e9;
+  // The frame's bytes take this long on the line after its last sample; an ultra capsule can only
+  // be encoded once the next capsule's first sample exists (its last prediction refers to it).
+  double ns = static_cast<double>(frame_size(format_) * 10) * 1e9 / static_cast<double>(config_.baud);
+  if (format_ == FrameFormat::CapsuleUltra) ns += period_ns_;
+  return ns;
+}
+
 std::uint64_t SampleStamper::corrected(std::uint64_t parser_index) const {
   return parser_index + (parser_index >= offset_slot_ ? offset_ : previous_offset_);
 }
@@ -41,9 +50,7 @@ void SampleStamper::begin_stream(std::uint64_t stream, FrameFormat format) {
   ClockMapper::Config c;
   c.bucket_s = config_.clock_bucket_s;
   c.window_buckets = config_.clock_window_buckets;
-  c.min_latency_s = config_.min_latency_s >= 0
-                        ? config_.min_latency_s
-                        : static_cast<double>(frame_size(format) * 10) / static_cast<double>(config_.baud);
+  c.min_latency_s = min_latency_ns() * 1e-9;
   stats_.clock_resets += mapper_.stats().resets;
   mapper_ = ClockMapper(c);
   next_index_ = 0;
@@ -101,9 +108,7 @@ void SampleStamper::resolve_hold() {
   std::int64_t extra = 0;
   if (mapper_.initialised() && !h.pairs.empty()) {
     const double frame_ns = static_cast<double>(spf) * period_ns_;
-    const double min_latency_ns =
-        config_.min_latency_s >= 0 ? config_.min_latency_s * 1e9
-                                   : static_cast<double>(frame_size(format_) * 10) * 1e9 / config_.baud;
+    const double min_latency_ns = this->min_latency_ns();
     double residual = std::numeric_limits<double>::max();
     for (const Pair& p : h.pairs) {
       residual = std::min(residual, static_cast<double>(p.arrival_ns - mapper_.map(p.device_ns)) - min_latency_ns);

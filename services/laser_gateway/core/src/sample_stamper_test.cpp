@@ -16,8 +16,9 @@ IndexedSample sample(std::uint64_t index, std::uint64_t stream = 1, float range 
   return {index, stream, Sample{range, 188, 0.0f}};
 }
 
-// Feeds `frames` ultra frames (96 samples); frame f's bytes arrive at the instant its last sample
-// was measured plus the frame's transmission time plus `extra_delay(f)`.
+// Feeds `frames` ultra frames (96 samples); frame f's bytes arrive at the instant the next frame's
+// first sample was measured (an ultra capsule waits for it) plus the frame's transmission time plus
+// `extra_delay(f)`.
 template <typename Delay>
 std::vector<LaserBatch> run(SampleStamper& st, std::size_t frames, Delay extra_delay, double device_scale = 1.0,
                             std::uint64_t stream = 1, std::uint64_t skip_from = ~0ull, std::uint64_t skip_to = 0) {
@@ -29,8 +30,8 @@ std::vector<LaserBatch> run(SampleStamper& st, std::size_t frames, Delay extra_d
       if (i >= skip_from && i < skip_to) continue;
       st.add(sample(i, stream));
     }
-    const double last_true_ns = static_cast<double>(f * 96 + 95) * kPeriodNs * device_scale;
-    st.acquired((f + 1) * 96, kT0 + static_cast<std::int64_t>(last_true_ns + tx_ns + extra_delay(f)));
+    const double ready_ns = static_cast<double>(f * 96 + 96) * kPeriodNs * device_scale;
+    st.acquired((f + 1) * 96, kT0 + static_cast<std::int64_t>(ready_ns + tx_ns + extra_delay(f)));
     for (auto& b : st.take_batches()) out.push_back(std::move(b));
   }
   st.flush();

@@ -35,9 +35,11 @@ std::int64_t SimulatedLink::sample_time_ns(std::uint64_t index) const {
 std::vector<std::uint8_t> SimulatedLink::advance(std::int64_t now_ns) {
   if (device_.scanning()) {
     const std::size_t spf = samples_per_frame(*device_.format());
-    // Queue every frame whose last sample has been measured by now.
-    while (sample_time_ns(device_.next_index() + spf - 1) <= now_ns) {
-      const std::int64_t complete = sample_time_ns(device_.next_index() + spf - 1);
+    // Queue every frame whose last sample has been measured by now (an ultra capsule also waits
+    // for the next capsule's first sample: its last prediction refers to it).
+    const std::uint64_t wait = *device_.format() == FrameFormat::CapsuleUltra ? spf : spf - 1;
+    while (sample_time_ns(device_.next_index() + wait) <= now_ns) {
+      const std::int64_t complete = sample_time_ns(device_.next_index() + wait);
       device_.stream_frames(1);
       auto bytes = device_.take_tx();
       if (tamper) tamper(frames_, bytes);

@@ -7,7 +7,8 @@
 // jitter and USB buffering, and the fit follows the device clock's drift. Arrival stamps are never
 // used as sample times. Pairs are pre-filtered to the least-delayed one per `prefilter_s`, so the
 // mapper's open window never holds only delayed arrivals. The newest sample of a frame can only be
-// complete once the whole frame has been sent, so one frame's transmission time at the baud rate is
+// complete once the whole frame has been sent, so one frame's transmission time at the baud rate
+// (plus one sample for ultra capsules, which wait for the next capsule's first sample) is
 // subtracted from arrivals (min_latency_s < 0 selects exactly that).
 //
 // Lost frames: after discarded bytes the parser guesses how many frames were lost (bytes / frame
@@ -34,7 +35,7 @@ struct StamperConfig {
   double sample_rate_hz = 16000.0;   // device sample rate (RPLIDAR A3 ultra modes: 16 kHz)
   std::size_t batch_samples = 400;   // samples per batch (25 ms at 16 kHz)
   double max_batch_delay_s = 0.05;   // a partial batch is published after waiting this long
-  double min_latency_s = -1.0;       // known minimum arrival delay, s; < 0: one frame's transmission time
+  double min_latency_s = -1.0;       // known minimum arrival delay, s; < 0: one frame's transmission time (+1 sample, ultra)
   std::uint32_t baud = 256000;       // for the automatic min_latency_s (10 bits per byte)
   double clock_bucket_s = 0.5;       // ClockMapper lower-envelope window, s
   int clock_window_buckets = 40;     // ClockMapper windows kept for the drift fit
@@ -101,6 +102,7 @@ class SampleStamper {
     std::vector<IndexedSample> samples;
   };
   std::int64_t device_ns(std::uint64_t index) const;
+  double min_latency_ns() const;
   std::uint64_t corrected(std::uint64_t parser_index) const;
   void append(std::uint64_t index, const Sample& sample);
   void feed_mapper(const Pair& p);
