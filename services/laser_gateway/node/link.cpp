@@ -1,12 +1,16 @@
 #include "link.hpp"
 
+#include <chrono>
+#include <thread>
+
 #include "flydar/common/time.hpp"
 
 namespace flydar::laser {
 
-GatewayLink::GatewayLink(LaserGateway& gateway, std::string path, std::uint32_t baud, double reconnect_interval_s)
+GatewayLink::GatewayLink(LaserGateway& gateway, std::string path, std::uint32_t baud, double reconnect_interval_s,
+                         double read_pause_s)
     : gateway_(gateway), path_(std::move(path)), baud_(baud),
-      reconnect_interval_ns_(s_to_ns(reconnect_interval_s)), buf_(4096) {}
+      reconnect_interval_ns_(s_to_ns(reconnect_interval_s)), read_pause_ns_(s_to_ns(read_pause_s)), buf_(4096) {}
 
 std::vector<std::string> GatewayLink::take_messages() { return std::exchange(messages_, {}); }
 
@@ -57,6 +61,7 @@ void GatewayLink::step(int wait_ms) {
   now = host_now_ns();
   if (r.ok()) {
     gateway_.on_bytes(std::span(buf_.data(), r.count), now);
+    if (r.count < buf_.size() && read_pause_ns_ > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(read_pause_ns_));
   } else if (r.status == io::IoStatus::Closed || r.status == io::IoStatus::Error) {
     lose(now, r.message.empty() ? "closed" : r.message);
     return;

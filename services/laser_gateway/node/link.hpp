@@ -15,7 +15,10 @@ namespace flydar::laser {
 
 class GatewayLink {
  public:
-  GatewayLink(LaserGateway& gateway, std::string path, std::uint32_t baud, double reconnect_interval_s);
+  // read_pause_s: after a read, let this much data accumulate before the next one (fewer wake-ups;
+  // sample times do not depend on it, they come from the sample index).
+  GatewayLink(LaserGateway& gateway, std::string path, std::uint32_t baud, double reconnect_interval_s,
+              double read_pause_s = 0.001);
 
   // One turn: (re)opens the device if due, sends what the core asks, waits up to wait_ms for
   // bytes, hands them to the core with their arrival time, advances the core's timers.
@@ -37,6 +40,7 @@ class GatewayLink {
   std::string path_;
   std::uint32_t baud_;
   std::int64_t reconnect_interval_ns_;
+  std::int64_t read_pause_ns_;
   std::optional<io::SerialPort> port_;
   std::int64_t next_attempt_ns_ = 0;
   std::string last_open_error_;

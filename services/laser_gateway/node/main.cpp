@@ -77,15 +77,20 @@ int run_live(const Options& o) {
   if (url->kind == io::DeviceUrl::Kind::UdpIn || url->kind == io::DeviceUrl::Kind::UdpOut) {
     throw cli::UsageError("--device: the laser speaks over a serial line, not " + url->original);
   }
+  // A bare path (e.g. a pty symlink) carries no baud rate: the configured one applies.
+  GatewayConfig config = o.gateway;
+  config.baud = url->baud != 0 ? url->baud : o.gateway.baud;
+  config.stamper.baud = config.baud;
   dds::Node node("laser-gateway", o.common);
   dds::Writer<msg::RangeBatch> writer(node.participant(), topics::kLaser);
-  LaserGateway gateway(o.gateway);
-  GatewayLink link(gateway, url->path, url->baud, o.gateway.reconnect_interval_s);
+  LaserGateway gateway(config);
+  GatewayLink link(gateway, url->path, config.baud, o.gateway.reconnect_interval_s);
   HealthSync sync;
-  spdlog::info("device {} at {} baud, {} scan, {} samples/s, batches of {}", url->path, url->baud,
+  spdlog::info("device {} at {} baud, {} scan, {} samples/s, batches of {}", url->path, config.baud,
                scan_mode_name(o.gateway.client.scan_mode), o.gateway.stamper.sample_rate_hz,
                o.gateway.stamper.batch_samples);
   bool was_scanning = false;
+  std::int64_t next_health_ns = 0;
   while (!shutdown::requested()) {
     link.step(5);
     for (const auto& m : link.take_messages()) spdlog::info("{}", m);
@@ -96,7 +101,10 @@ int run_live(const Options& o) {
       const double last_sample_s = static_cast<double>(b.ranges_m.size() - 1) * b.sample_period_s;
       node.health().latency_s(ns_to_s(now - b.first_ns) - last_sample_s);
     }
-    sync.update(node.health(), gateway.stats());
+    if (now >= next_health_ns) {  // counters to the health publisher at 10 Hz (it publishes at 1 Hz)
+      sync.update(node.health(), gateway.stats());
+      next_health_ns = now + 100 * kNsPerMs;
+    }
     if (gateway.scanning() != was_scanning) {
       was_scanning = gateway.scanning();
       node.health().status(was_scanning ? 0 : 1,

@@ -81,13 +81,17 @@ int run(int argc, char** argv) {
   std::mutex mutex;  // the core is fed from two listener threads
   std::uint32_t seq = 0;
   HealthSync sync;
+  std::int64_t next_health_ns = 0;
   auto publish = [&] {
     const std::int64_t now = host_now_ns();
     for (const Scan& s : assembler.take_scans()) {
       writer.write(to_msg(s, seq++));
       node.health().latency_s(ns_to_s(now - s.end_ns));
     }
-    sync.update(node.health(), assembler.stats());
+    if (now >= next_health_ns) {  // counters to the health publisher at 10 Hz (it publishes at 1 Hz)
+      sync.update(node.health(), assembler.stats());
+      next_health_ns = now + 100 * kNsPerMs;
+    }
   };
   dds::Reader<msg::RateEstimate> rate_reader(node.participant(), topics::kRate,
                                              [&](const msg::RateEstimate& m, const auto&) {

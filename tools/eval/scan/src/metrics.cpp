@@ -72,10 +72,14 @@ ScanErrors scan_errors(const scan::Scan& s, const TruthIndex& truth, const AxisA
     }
     double ax = 0, ay = 0;
     axis(ts->t_ns, ax, ay);
-    // The measured return where the truth puts it, seen from the true spin axis (magnetic frame).
+    // The return at the scan's range along the true beam from the true origin, seen from the true
+    // spin axis (magnetic frame). Using the scan's own range keeps a match to a neighbouring truth
+    // sample (stamps are good to a fraction of the 62.5 us spacing) from pairing a return with a
+    // truth dropout.
     const double beam_map = ts->beam_angle_rad - declination;
-    const double px = ts->origin_x_m + static_cast<double>(ts->range_m) * std::cos(beam_map) - ax;
-    const double py = ts->origin_y_m + static_cast<double>(ts->range_m) * std::sin(beam_map) - ay;
+    const double r_scan = static_cast<double>(s.ranges_m[k]);
+    const double px = ts->origin_x_m + r_scan * std::cos(beam_map) - ax;
+    const double py = ts->origin_y_m + r_scan * std::sin(beam_map) - ay;
     const double true_angle = std::atan2(py, px) + declination;
     e.angle_error_rad.push_back(wrap_pi(static_cast<double>(s.angles_rad[k]) - true_angle));
     // The scan point in the map frame.

@@ -5,8 +5,9 @@
 // flydar::ClockMapper (common/time.hpp) from (device time of the newest received sample, arrival
 // time of the bytes that completed it) pairs: the lower envelope of those pairs rejects transport
 // jitter and USB buffering, and the fit follows the device clock's drift. Arrival stamps are never
-// used as sample times. Pairs are pre-filtered to the least-delayed one per `prefilter_s`, so the
-// mapper's open window never holds only delayed arrivals. The newest sample of a frame can only be
+// used as sample times. Pairs are pre-filtered to the least-delayed one per `prefilter_s` (one
+// mapper window by default), so the mapper's fit only ever sees whole-window minima: a window that
+// has so far seen only delayed arrivals (a loaded host) cannot tilt the fit. The newest sample of a frame can only be
 // complete once the whole frame has been sent, so one frame's transmission time at the baud rate
 // (plus one sample for ultra capsules, which wait for the next capsule's first sample) is
 // subtracted from arrivals (min_latency_s < 0 selects exactly that).
@@ -39,7 +40,7 @@ struct StamperConfig {
   std::uint32_t baud = 256000;       // for the automatic min_latency_s (10 bits per byte)
   double clock_bucket_s = 0.5;       // ClockMapper lower-envelope window, s
   int clock_window_buckets = 40;     // ClockMapper windows kept for the drift fit
-  double prefilter_s = 0.1;          // one (least-delayed) pair per this much device time goes to the mapper
+  double prefilter_s = 0.5;          // one (least-delayed) pair per this much device time goes to the mapper
   std::size_t gap_check_frames = 8;  // frames after a gap used to check the lost-frame count
 };
 

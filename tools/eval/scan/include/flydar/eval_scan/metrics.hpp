@@ -2,8 +2,8 @@
 // Accuracy of assembled scans against simulator truth (pure functions, no simulator types).
 //
 //  - point angle error: a scan point's direction about the spin axis against the true direction of
-//    the same measured return (true beam origin + measured range along the true beam, relative to
-//    the true spin-axis position), rad;
+//    the same return (true beam origin + the scan's range along the true beam, relative to the true
+//    spin-axis position), rad;
 //  - point-to-wall distance: the scan placed at the true pose (spin axis at mid-revolution, magnetic
 //    frame rotated by the declination into the map frame), each point's distance to the nearest
 //    wall, m;
