@@ -21,6 +21,8 @@
 #include "flydar/dds/reader.hpp"
 #include "flydar/dds/topics.hpp"
 #include "flydar/dds/writer.hpp"
+#include "flydar/eval_scan/ideal_ticks.hpp"
+#include "flydar/eval_scan/sim_truth.hpp"
 #include "flydar/sim/pacing.hpp"
 #include "flydar/sim/rplidar.hpp"
 #include "flydar/sim/simulation.hpp"
@@ -71,37 +73,22 @@ class LiveSim : public sim::Sink {
     axis_t_.push_back(t.t_ns);
     axis_x_.push_back(t.position_m.x());
     axis_y_.push_back(t.position_m.y());
-    if (have_last_) {
-      if (next_tick_ == 0) next_tick_ = (last_.t_ns / kTick + 1) * kTick;
-      while (next_tick_ <= t.t_ns) {
-        const double f = static_cast<double>(next_tick_ - last_.t_ns) / static_cast<double>(t.t_ns - last_.t_ns);
-        msg::RateEstimate m;
-        m.stamp(dds::to_msg_time(next_tick_));
-        m.seq(seq_++);
-        m.method(msg::ESTIMATOR_METHOD_OWN);
-        m.state(msg::ESTIMATOR_TRACKING);
-        m.rate_rad_s(last_.rate_rad_s + f * (t.rate_rad_s - last_.rate_rad_s));
-        m.rate_hz(rad_s_to_hz(m.rate_rad_s()));
-        m.heading_rad(wrap_2pi(last_.heading_rad + f * wrap_pi(t.heading_rad - last_.heading_rad)));
-        m.heading_valid(true);
-        rate_.write(m);
-        next_tick_ += kTick;
-      }
-    }
-    last_ = t;
-    have_last_ = true;
+    ideal_.add(t.t_ns, t.rate_rad_s, t.heading_rad, [&](std::int64_t tick, double rate, double heading) {
+      msg::RateEstimate m;
+      m.stamp(dds::to_msg_time(tick));
+      m.seq(seq_++);
+      m.method(msg::ESTIMATOR_METHOD_OWN);
+      m.state(msg::ESTIMATOR_TRACKING);
+      m.rate_rad_s(rate);
+      m.rate_hz(rad_s_to_hz(rate));
+      m.heading_rad(heading);
+      m.heading_valid(true);
+      rate_.write(m);
+    });
   }
   void on_laser(const sim::LaserSample& s) override {
     device_.on_sample(s);
-    eval_scan::TruthSample t;
-    t.t_ns = s.t_ns;
-    t.beam_angle_rad = s.beam_angle_rad;
-    t.beam_heading_rad = s.beam_heading_rad;
-    t.origin_x_m = s.origin_m.x();
-    t.origin_y_m = s.origin_m.y();
-    t.range_m = s.quality ? s.range_m : 0.0f;
-    t.floor_or_ceiling = s.hit_floor_or_ceiling;
-    truth_.push_back(t);
+    truth_.push_back(eval_scan::truth_of(s));
   }
   // Host <-> device bytes at host time `now`.
   void pump(std::int64_t now) {
@@ -121,7 +108,6 @@ class LiveSim : public sim::Sink {
     }
   }
 
-  static constexpr std::int64_t kTick = 5'000'000;  // 200 Hz
   std::vector<eval_scan::TruthSample> truth_;
   std::vector<std::int64_t> axis_t_;
   std::vector<double> axis_x_, axis_y_;
@@ -133,9 +119,7 @@ class LiveSim : public sim::Sink {
   sim::rplidar::Device device_;
   sim::BytePacer pacer_;
   std::vector<std::uint8_t> out_;
-  sim::TruthState last_;
-  bool have_last_ = false;
-  std::int64_t next_tick_ = 0;
+  eval_scan::IdealTicks ideal_{200.0};
   std::uint32_t seq_ = 0;
 };
 

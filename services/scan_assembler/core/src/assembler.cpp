@@ -20,23 +20,12 @@ CutterConfig cutter_config(const AssemblerConfig& c) {
   k.max_laser_gap_s = c.max_laser_gap_s;
   return k;
 }
-GeometryConfig geometry_config(const AssemblerConfig& c) {
-  GeometryConfig g;
-  g.angle_mode = c.angle_mode;
-  g.mount_yaw_rad = c.mount_yaw_rad;
-  g.mount_x_m = c.mount_x_m;
-  g.mount_y_m = c.mount_y_m;
-  g.range_min_m = c.range_min_m;
-  g.range_max_m = c.range_max_m;
-  return g;
-}
 }  // namespace
 
 ScanAssembler::ScanAssembler(const AssemblerConfig& config)
     : config_(config),
       track_(track_config(config)),
-      cutter_(cutter_config(config)),
-      geometry_(geometry_config(config)) {}
+      cutter_(cutter_config(config)) {}
 
 void ScanAssembler::add_rate(const RateSample& sample) {
   ++stats_.rate_in;
@@ -108,7 +97,7 @@ void ScanAssembler::process(bool final) {
 
 void ScanAssembler::emit_completed() {
   for (Revolution& rev : cutter_.take_completed()) {
-    Scan s = make_scan(rev, geometry_, &stats_.geometry);
+    Scan s = make_scan(rev, config_, &stats_.geometry);
     ++stats_.scans_out;
     stats_.points_out += s.size();
     scans_.push_back(std::move(s));

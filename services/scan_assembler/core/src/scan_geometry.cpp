@@ -7,7 +7,7 @@
 
 namespace flydar::scan {
 
-Scan make_scan(const Revolution& rev, const GeometryConfig& c, GeometryCounts* counts) {
+Scan make_scan(const Revolution& rev, const AssemblerConfig& c, GeometryCounts* counts) {
   Scan scan;
   const std::size_t n = rev.samples.size();
   scan.angle_mode = c.angle_mode;

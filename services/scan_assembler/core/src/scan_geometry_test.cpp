@@ -44,7 +44,7 @@ TEST(ScanGeometry, PerSampleAnglesArePiOver2MinusTheHeading) {
 TEST(ScanGeometry, PaperModeSpreadsPointsAtTheMeanRate) {
   // Headings that do not follow the mean rate: the paper's angles ignore them.
   const Revolution r = revolution({kTwoPi + 0.1, kTwoPi + 0.5, kTwoPi + 0.6}, {10, 20, 30});
-  GeometryConfig c;
+  AssemblerConfig c;
   c.angle_mode = AngleMode::Paper;
   const Scan s = make_scan(r, c);
   const double w = 20.0;
@@ -79,7 +79,7 @@ TEST(ScanGeometry, MountingOffsetMovesPointsToTheSpinAxis) {
   // Body heading north (beam heading 0 with yaw 0): laser 0.10 m forward, 0.05 m right, range 2 m.
   // Forward is north (0, 1), right is east (1, 0): the laser is at (0.05, 0.10); the point at
   // (0.05, 2.10).
-  GeometryConfig c;
+  AssemblerConfig c;
   c.mount_x_m = 0.10;
   c.mount_y_m = 0.05;
   const Scan s = make_scan(revolution({kTwoPi}, {30}), c);

@@ -8,8 +8,8 @@
 // prints, per mode and flight phase (ground, climb, level, descent): scans, per-point angle error
 // (deg RMS), point-to-wall distance with the scan at the true pose (m RMS; at mid-revolution, and
 // with each point at the axis position of its own instant), and the revolution cut timing error
-// (ms). With --output-dir: one PNG per mode of a level-flight scan over the world map, a PNG of the
-// per-scan angle error through the flight, and a CSV of per-scan metrics.
+// (ms). With --output-dir: per mode, a PNG of one scan over the world map for each --picture-phase
+// (default level), a PNG of the per-scan errors through the flight, and a CSV of per-scan metrics.
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -75,7 +75,7 @@ void picture(const RunResult& r, const scan::Scan& s, const std::string& mode, c
   const OccupancyMap& map = r.world->map();
   plot::GridView grid{map.width, map.height, map.resolution_m, map.origin.x_m, map.origin.y_m, map.cells.data()};
   char title[160];
-  std::snprintf(title, sizeof title, "%s: revolution %u (%zu points, %.2f Hz), %s angles, at the true pose",
+  std::snprintf(title, sizeof title, "%s: revolution %u (%zu points, mean %.2f Hz), %s angles, at the true pose",
                 scenario.c_str(), s.revolution, s.size(), rad_s_to_hz(s.mean_rate_rad_s), mode.c_str());
   plot::MapImage img(grid, {.px_per_cell = 4, .crop_to_known = true, .title = title});
   double x = 0, y = 0;
@@ -108,7 +108,7 @@ void error_figure(const std::array<std::vector<ScanRow>, 2>& rows, const std::st
   if (const auto st = fig.save_png(path); !st.ok) spdlog::error("{}: {}", path, st.error);
 }
 
-int evaluate(const RunOptions& o, const std::string& out_dir) {
+int evaluate(const RunOptions& o, const std::string& out_dir, const std::vector<std::string>& picture_phases) {
   const RunResult r = run(o);
   const TruthIndex& truth = *r.truth;
   const WallDistance wall = [&](double x, double y) { return r.world->clearance_m(x, y, 1.0); };
@@ -188,16 +188,31 @@ int evaluate(const RunOptions& o, const std::string& out_dir) {
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
     const std::string base = out_dir + "/scan_" + o.scenario;
-    // One level-flight scan near the middle of the level phase, the same revolution in both modes.
-    std::vector<std::size_t> level;
-    for (std::size_t i = 0; i < r.scans[0].size(); ++i) {
-      if (rows[0][i].phase == "level") level.push_back(i);
-    }
-    if (!level.empty()) {
-      const scan::Scan& a = r.scans[0][level[level.size() / 2]];
+    // Per asked phase: the scan in the middle of that phase, the same revolution in both modes.
+    for (const std::string& phase : picture_phases) {
+      std::vector<std::size_t> in_phase;
+      for (std::size_t i = 0; i < r.scans[0].size(); ++i) {
+        if (rows[0][i].phase == phase) in_phase.push_back(i);
+      }
+      if (in_phase.empty()) continue;
+      // Level flight: the middle scan. Other phases: where the two modes differ most.
+      std::size_t pick = in_phase[in_phase.size() / 2];
+      if (phase != "level" && r.scans[1].size() == r.scans[0].size()) {
+        double best = -1.0;
+        for (std::size_t i : in_phase) {
+          const double d = rows[1][i].angle_rms_deg - rows[0][i].angle_rms_deg;
+          if (r.scans[1][i].revolution == r.scans[0][i].revolution && d > best) {
+            best = d;
+            pick = i;
+          }
+        }
+      }
+      const scan::Scan& a = r.scans[0][pick];
       for (std::size_t m = 0; m < 2; ++m) {
         for (const scan::Scan& s : r.scans[m]) {
-          if (s.revolution == a.revolution) picture(r, s, kModes[m], base + "_" + kModes[m] + ".png", o.scenario);
+          if (s.revolution == a.revolution) {
+            picture(r, s, kModes[m], base + "_" + phase + "_" + kModes[m] + ".png", o.scenario + " (" + phase + ")");
+          }
         }
       }
     }
@@ -229,6 +244,9 @@ int run_main(int argc, char** argv) {
       ->check(CLI::IsMember({"bytes", "samples"}))->capture_default_str();
   app.add_option("--tick-hz", o.tick_hz, "rate estimator tick")->capture_default_str();
   app.add_option("--output-dir", out_dir, "write the PNG pictures and a per-scan CSV here");
+  std::vector<std::string> picture_phases{"level"};
+  app.add_option("--picture-phase", picture_phases, "phases to picture a scan of (ground, climb, level, descent)")
+      ->delimiter(',')->check(CLI::IsMember({"ground", "climb", "level", "descent"}))->capture_default_str();
   app.add_flag("--quiet", o.quiet, "no progress bar");
   cli::CommonOptions common;
   cli::add_common(app, common, false);
@@ -246,7 +264,7 @@ int run_main(int argc, char** argv) {
   for (const char* s : {"hover", "survey"}) {
     if (scenario != "all" && scenario != s) continue;
     o.scenario = s;
-    rc = std::max(rc, evaluate(o, out_dir));
+    rc = std::max(rc, evaluate(o, out_dir, picture_phases));
   }
   return rc;
 }

@@ -4,6 +4,8 @@
 
 #include "flydar/common/frames.hpp"
 #include "flydar/common/progress.hpp"
+#include "flydar/eval_scan/ideal_ticks.hpp"
+#include "flydar/eval_scan/sim_truth.hpp"
 #include "flydar/rate_estimator/config.hpp"
 #include "flydar/rate_estimator/tick_driver.hpp"
 #include "flydar/sim/pacing.hpp"
@@ -59,7 +61,7 @@ class Pipeline : public sim::Sink {
         device_(sim::rplidar::DeviceConfig{}, sc.laser.rate_hz),
         pacer_(256000),
         gateway_(laser::GatewayConfig{}),
-        tick_ns_(s_to_ns(1.0 / o.tick_hz)) {
+        ideal_(o.tick_hz) {
     if (o.rate != RateSource::Truth) {
       rate::RateEstimatorConfig rc;
       rc.method = o.rate == RateSource::Paper ? rate::Method::Paper : rate::Method::Own;
@@ -73,21 +75,15 @@ class Pipeline : public sim::Sink {
   void on_truth(const sim::TruthState& t) override {
     flight_.push_back(t);
     if (options_.rate != RateSource::Truth) return;
-    // Ideal ticks: truth heading and rate on the tick grid (interpolated between truth samples).
-    if (next_tick_ns_ == 0) next_tick_ns_ = (t.t_ns / tick_ns_ + 1) * tick_ns_;
-    if (flight_.size() < 2) return;
-    const sim::TruthState& a = flight_[flight_.size() - 2];
-    while (next_tick_ns_ <= t.t_ns) {
-      const double f = static_cast<double>(next_tick_ns_ - a.t_ns) / static_cast<double>(t.t_ns - a.t_ns);
+    ideal_.add(t.t_ns, t.rate_rad_s, t.heading_rad, [&](std::int64_t tick, double rate, double heading) {
       rate::RateOutput o;
-      o.t_ns = next_tick_ns_;
+      o.t_ns = tick;
       o.state = rate::State::Tracking;
       o.heading_valid = true;
-      o.rate_rad_s = a.rate_rad_s + f * (t.rate_rad_s - a.rate_rad_s);
-      o.heading_rad = wrap_2pi(a.heading_rad + f * wrap_pi(t.heading_rad - a.heading_rad));
+      o.rate_rad_s = rate;
+      o.heading_rad = heading;
       feed_rate(o);
-      next_tick_ns_ += tick_ns_;
-    }
+    });
   }
 
   void on_imu(const sim::ImuMeasurement& m) override {
@@ -95,15 +91,7 @@ class Pipeline : public sim::Sink {
   }
 
   void on_laser(const sim::LaserSample& s) override {
-    TruthSample t;
-    t.t_ns = s.t_ns;
-    t.beam_angle_rad = s.beam_angle_rad;
-    t.beam_heading_rad = s.beam_heading_rad;
-    t.origin_x_m = s.origin_m.x();
-    t.origin_y_m = s.origin_m.y();
-    t.range_m = s.quality ? s.range_m : 0.0f;
-    t.floor_or_ceiling = s.hit_floor_or_ceiling;
-    truth_.push_back(t);
+    truth_.push_back(truth_of(s));
     if (options_.laser == LaserPath::Samples) {
       block_.push_back(s);
       if (block_.size() == 400) feed_block();
@@ -224,8 +212,7 @@ class Pipeline : public sim::Sink {
   std::vector<TruthSample> truth_;
   std::vector<sim::TruthState> flight_;
   std::vector<scan::RateSample> rate_;
-  std::int64_t tick_ns_;
-  std::int64_t next_tick_ns_ = 0;
+  IdealTicks ideal_;
   std::uint64_t ticks_ = 0;
   std::uint64_t tracking_ = 0;
 };

@@ -65,7 +65,6 @@ class ScanAssembler {
   AssemblerConfig config_;
   HeadingTrack track_;
   RevolutionCutter cutter_;
-  GeometryConfig geometry_;
   std::deque<Pending> pending_;
   bool have_laser_ = false;
   std::int64_t last_laser_ns_ = 0;

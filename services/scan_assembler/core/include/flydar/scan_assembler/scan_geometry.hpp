@@ -16,19 +16,11 @@
 // with range 0 and quality 0 at the beam direction.
 #include <cstdint>
 
+#include "flydar/scan_assembler/config.hpp"
 #include "flydar/scan_assembler/revolution_cutter.hpp"
 #include "flydar/scan_assembler/types.hpp"
 
 namespace flydar::scan {
-
-struct GeometryConfig {
-  AngleMode angle_mode = AngleMode::PerSample;
-  double mount_yaw_rad = 0.0;
-  double mount_x_m = 0.0;
-  double mount_y_m = 0.0;
-  float range_min_m = 0.15f;
-  float range_max_m = 25.0f;
-};
 
 struct GeometryCounts {
   std::uint64_t points = 0;
@@ -36,6 +28,7 @@ struct GeometryCounts {
   std::uint64_t out_of_range = 0;  // outside [range_min_m, range_max_m] or not finite
 };
 
-Scan make_scan(const Revolution& revolution, const GeometryConfig& config, GeometryCounts* counts = nullptr);
+// Uses the angle mode, mounting and range limits of `config`.
+Scan make_scan(const Revolution& revolution, const AssemblerConfig& config, GeometryCounts* counts = nullptr);
 
 }  // namespace flydar::scan
