@@ -1,0 +1,127 @@
+#include "flydar/slam/local_tracker.hpp"
+
+#include <cmath>
+
+#include "flydar/common/time.hpp"
+#include "flydar/slam/correlative_matcher.hpp"
+#include "flydar/slam/point_filter.hpp"
+#include "flydar/slam/refine_matcher.hpp"
+
+namespace flydar::slam {
+namespace {
+
+PointCloud transform(const Rigid2& T, const PointCloud& points) {
+  PointCloud out;
+  out.reserve(points.size());
+  for (const auto& p : points) out.push_back((T * p.cast<double>()).cast<float>());
+  return out;
+}
+
+}  // namespace
+
+LocalTracker::LocalTracker(const SlamConfig& config)
+    : config_(config),
+      submaps_(config.resolution_m, config.scans_per_submap, static_cast<float>(config.hit_probability),
+               static_cast<float>(config.miss_probability), config.branch_depth) {}
+
+Rigid2 LocalTracker::predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const {
+  if (!have_pose_) return Rigid2::identity();
+  if (odometry && last_odometry_) return last_pose_ * (last_odometry_->inverse() * *odometry);
+  // Constant velocity, measured over at least kBaseline s of recent poses (scan stamps can come in
+  // bursts a millisecond apart); no extrapolation over long gaps.
+  constexpr double kBaseline = 0.2, kMaxHistory = 1.0, kMaxExtrapolation = 0.5;
+  if (!config_.constant_velocity) return last_pose_;
+  const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
+  for (auto it = history_.rbegin(); it != history_.rend(); ++it) {
+    const double base = ns_to_s(last_stamp_ns_ - it->first);
+    if (base > kMaxHistory) break;
+    if (base >= kBaseline) {
+      const Rigid2 delta = it->second.inverse() * last_pose_;
+      const double k = std::min(dt, kMaxExtrapolation) / base;
+      return last_pose_ * Rigid2{delta.x * k, delta.y * k, delta.theta * k};
+    }
+  }
+  return last_pose_;
+}
+
+bool LocalTracker::motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const {
+  if (!have_node_) return true;
+  if (ns_to_s(stamp_ns - node_stamp_ns_) > config_.motion_max_time_s) return true;
+  const Rigid2 d = node_pose_.inverse() * pose;
+  return d.norm() > config_.motion_max_distance_m || std::abs(d.theta) > config_.motion_max_angle_rad;
+}
+
+LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, const std::optional<Rigid2>& odometry) {
+  LocalResult result;
+  if (static_cast<int>(data.returns.size()) < config_.scan_points_min) {
+    result.reject_reason = "too_few_points";
+    return result;
+  }
+  const Rigid2 prediction = predict(stamp_ns, odometry);
+  Rigid2 pose = prediction;
+  if (const Submap* target = submaps_.target()) {
+    const PointCloud points = adaptive_voxel_filter(data.returns, config_.match_points_min,
+                                                    static_cast<float>(config_.match_voxel_max_m));
+    CorrelativeOptions co;
+    const double dt = have_pose_ ? ns_to_s(stamp_ns - last_stamp_ns_) : 1.0;
+    co.linear_window_m = std::min(config_.correlative_linear_window_m + config_.correlative_linear_rate_m_s * dt,
+                                  config_.correlative_linear_window_max_m);
+    co.angular_window_rad =
+        std::min(config_.correlative_angular_window_rad + config_.correlative_angular_rate_rad_s * dt,
+                 config_.correlative_angular_window_max_rad);
+    co.min_angular_step_rad = config_.correlative_min_angular_step_rad;
+    co.translation_cost = config_.correlative_translation_cost;
+    co.rotation_cost = config_.correlative_rotation_cost;
+    Rigid2 start = prediction;
+    if (co.linear_window_m > 0.0 || co.angular_window_rad > 0.0) {
+      start = correlative_match(target->grid, prediction, points, co).pose;
+    }
+    RefineOptions ro;
+    ro.occupied_weight = config_.refine_occupied_weight;
+    ro.translation_weight = config_.refine_translation_weight;
+    ro.rotation_weight = config_.refine_rotation_weight;
+    ro.max_iterations = config_.refine_max_iterations;
+    // Start from the correlative result; weak prior: predicted translation, correlative angle.
+    const Rigid2 prior{prediction.x, prediction.y, start.theta};
+    const MatchResult refined = refine_match(target->grid, prior, start, points, ro);
+    pose = refined.pose;
+    result.score = refined.score;
+    if (have_pose_) {
+      // A match implying an impossible speed is a wrong match: reject the scan.
+      const double dt_jump = std::max(ns_to_s(stamp_ns - last_stamp_ns_), 0.05);
+      const Rigid2 jump = prediction.inverse() * pose;
+      if (jump.norm() > config_.max_speed_m_s * dt_jump + co.linear_window_m + 0.5 ||
+          std::abs(jump.theta) > config_.max_turn_rate_rad_s * dt_jump + co.angular_window_rad) {
+        result.reject_reason = "huge_jump";
+        return result;
+      }
+    }
+  }
+  result.ok = true;
+  result.local_pose = pose;
+
+  history_.emplace_back(stamp_ns, pose);
+  while (history_.size() > 2 && ns_to_s(stamp_ns - history_.front().first) > 1.0) history_.pop_front();
+  last_stamp_ns_ = stamp_ns;
+  last_pose_ = pose;
+  last_odometry_ = odometry;
+  have_pose_ = true;
+
+  if (!motion_filter_passes(stamp_ns, pose)) return result;
+  have_node_ = true;
+  node_stamp_ns_ = stamp_ns;
+  node_pose_ = pose;
+  NodeInfo node;
+  node.local_pose = pose;
+  node.returns = data.returns;
+  node.misses = data.misses;
+  node.loop_points = adaptive_voxel_filter(data.returns, config_.loop_points_min,
+                                           static_cast<float>(config_.loop_voxel_max_m));
+  node.finished = submaps_.insert(pose.translation().cast<float>(), transform(pose, data.returns),
+                                  transform(pose, data.misses));
+  node.submaps = submaps_.last_inserted();
+  result.node = std::move(node);
+  return result;
+}
+
+}  // namespace flydar::slam
