@@ -71,14 +71,19 @@ std::int64_t ClockMapper::update(std::int64_t device_ns, std::int64_t arrival_ho
 
   const Point p{ns_to_s(device_ns - origin_device_ns_),
                 ns_to_s((arrival_host_ns - origin_host_ns_) - (device_ns - origin_device_ns_))};
+  bool closed = false;
   if (p.device_s - bucket_start_s_ >= config_.bucket_s && current_) {
     minima_.push_back(*current_);
     while (static_cast<int>(minima_.size()) > config_.window_buckets) minima_.pop_front();
     current_.reset();
     bucket_start_s_ = p.device_s;
+    closed = true;
   }
   if (!current_ || p.offset_s < current_->offset_s) current_ = p;
-  refit();
+  // Once the line rests on finished windows it changes only when one closes: refitting at every
+  // sample would move the mapping with each new minimum of the open window, and those small steps
+  // in consecutive stamps read as rate spikes downstream.
+  if (closed || minima_.size() < 2) refit();
 
   std::int64_t mapped = map(device_ns);
   if (mapped > arrival_host_ns) {
@@ -89,8 +94,9 @@ std::int64_t ClockMapper::update(std::int64_t device_ns, std::int64_t arrival_ho
 }
 
 void ClockMapper::refit() {
-  // Points: finished-bucket minima plus the open bucket's minimum.
-  const std::size_t n = minima_.size() + (current_ ? 1 : 0);
+  // Points: the finished-bucket minima, plus the open bucket's minimum until two windows exist.
+  const bool with_open = current_ && minima_.size() < 2;
+  const std::size_t n = minima_.size() + (with_open ? 1 : 0);
   auto at = [&](std::size_t i) -> const Point& { return i < minima_.size() ? minima_[i] : *current_; };
   if (minima_.size() < 2) {
     // Not enough span for a drift: offset is the lowest seen.
@@ -99,26 +105,40 @@ void ClockMapper::refit() {
     intercept_s_ = lo;
     slope_ = 0.0;
   } else {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    // The line under every window minimum that lies closest to them in sum (a linear programme
+    // whose optimum passes through two of the points: the classic lower-envelope estimate of
+    // one-way delay, e.g. Moon, Skelly and Towsley, "Estimation and removal of clock skew from
+    // network delay measurements", INFOCOM 1999). Windows delayed as a whole (a stalled sender
+    // emitting a burst later) lie above it and do not tilt it, as they would a least-squares fit.
+    // Drifts beyond max_drift_ppm are not considered; with no pair within it, a flat line.
+    const double max_slope = config_.max_drift_ppm * 1e-6;
+    double lo = at(0).offset_s;
+    for (std::size_t i = 1; i < n; ++i) lo = std::min(lo, at(i).offset_s);
+    double best_cost = 0.0, best_slope = 0.0, best_intercept = lo;
+    for (std::size_t i = 0; i < n; ++i) best_cost += at(i).offset_s - lo;
     for (std::size_t i = 0; i < n; ++i) {
-      sx += at(i).device_s;
-      sy += at(i).offset_s;
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const double dx = at(j).device_s - at(i).device_s;
+        if (dx <= 0.0) continue;
+        const double slope = (at(j).offset_s - at(i).offset_s) / dx;
+        if (std::abs(slope) > max_slope) continue;
+        const double intercept = at(i).offset_s - slope * at(i).device_s;
+        double cost = 0.0;
+        bool below = true;
+        for (std::size_t k = 0; k < n && below; ++k) {
+          const double resid = at(k).offset_s - (intercept + slope * at(k).device_s);
+          below = resid >= -1e-9;
+          cost += resid;
+        }
+        if (below && cost < best_cost) {
+          best_cost = cost;
+          best_slope = slope;
+          best_intercept = intercept;
+        }
+      }
     }
-    const double mx = sx / static_cast<double>(n), my = sy / static_cast<double>(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double dx = at(i).device_s - mx;
-      sxx += dx * dx;
-      sxy += dx * (at(i).offset_s - my);
-    }
-    slope_ = sxx > 0 ? sxy / sxx : 0.0;
-    // The line through the centroid sits inside the envelope; lower it onto the envelope so the
-    // least-delayed samples lie on it.
-    double shift = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double resid = at(i).offset_s - (my + slope_ * (at(i).device_s - mx));
-      shift = std::min(shift, resid);
-    }
-    intercept_s_ = my - slope_ * mx + shift;
+    slope_ = best_slope;
+    intercept_s_ = best_intercept;
   }
   stats_.drift_ppm = slope_ * 1e6;
 }

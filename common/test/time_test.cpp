@@ -59,6 +59,53 @@ TEST(ClockMapper, RecoversOffsetAndDriftUnderJitter) {
   EXPECT_NEAR(mapper.stats().drift_ppm, 80.0, 5.0);
 }
 
+// Between window closes consecutive mapped stamps keep the device spacing exactly (up to the
+// drift): the estimators downstream differentiate them.
+TEST(ClockMapper, StampsKeepTheDeviceSpacingBetweenWindows) {
+  std::mt19937_64 rng(11);
+  std::exponential_distribution<double> jitter(1.0 / 0.002);
+  ClockMapper mapper;
+  const std::int64_t host0 = 1'800'000'000 * kNsPerSec;
+  std::int64_t last_offset = 0;
+  int changes = 0, windows = 0;
+  double largest_change_s = 0;
+  for (int i = 0; i < 30 * 400; ++i) {  // 30 s at 400 Hz
+    const std::int64_t device_ns = 5 * kNsPerSec + static_cast<std::int64_t>(i) * 2'500'000;
+    const std::int64_t arrival = host0 + static_cast<std::int64_t>(i) * 2'500'000 +
+                                 static_cast<std::int64_t>((0.0003 + jitter(rng)) * 1e9);
+    const std::int64_t offset = mapper.update(device_ns, arrival) - device_ns;
+    if (i % 200 == 0) ++windows;  // 0.5 s windows
+    if (i > 400 && std::llabs(offset - last_offset) > 1000) {  // more than the drift's ns per sample
+      ++changes;
+      largest_change_s = std::max(largest_change_s, std::abs(static_cast<double>(offset - last_offset)) * 1e-9);
+    }
+    last_offset = offset;
+  }
+  EXPECT_LE(changes, windows) << "the mapping moved between window closes";
+  EXPECT_LT(largest_change_s, 0.0005);
+}
+
+// A sender that stalls (an overloaded host, a USB hiccup) delivers seconds of samples late in one
+// burst: whole windows are delayed. The mapping must stay on the undelayed envelope.
+TEST(ClockMapper, AStalledSenderDoesNotTiltTheMapping) {
+  ClockMapper mapper;
+  const std::int64_t host0 = 1'800'000'000 * kNsPerSec;
+  double worst_s = 0;
+  std::int64_t released_until = 0;  // host time the stalled sender catches up
+  for (int i = 0; i < 60 * 200; ++i) {  // 60 s at 200 Hz
+    const std::int64_t t = static_cast<std::int64_t>(i) * 5 * kNsPerMs;
+    std::int64_t arrival = host0 + t + 300 * kNsPerUs + (i % 7) * 100 * kNsPerUs;
+    // stalls of 3 s at 20 s and 1.5 s at 40 s: everything queued meanwhile arrives at the end
+    if (t >= 20 * kNsPerSec && t < 23 * kNsPerSec) released_until = host0 + 23 * kNsPerSec;
+    if (t >= 40 * kNsPerSec && t < 41500 * kNsPerMs) released_until = host0 + 41500 * kNsPerMs;
+    arrival = std::max(arrival, released_until);
+    const std::int64_t mapped = mapper.update(10 * kNsPerSec + t, arrival);
+    if (t > 2 * kNsPerSec) worst_s = std::max(worst_s, std::abs(static_cast<double>(mapped - (host0 + t))) * 1e-9);
+  }
+  EXPECT_LT(worst_s, 0.001) << "mapped time strayed " << worst_s << " s from the truth";
+  EXPECT_LT(std::abs(mapper.stats().drift_ppm), 50.0);
+}
+
 TEST(ClockMapper, NeverMapsLaterThanArrival) {
   ClockMapper mapper;
   std::int64_t host = 1'000 * kNsPerSec;

@@ -21,6 +21,7 @@ services:
     ready_s: 1
   ground:
     executable: flydar-ground
+    args: [--snapshot-dir, "${FLYDAR_OUT_DIR}/snapshots"]
     restart: on-failure
     ready_s: 1
   slam:
@@ -40,7 +41,7 @@ services:
   sim:
     executable: flydar-sim
     args: [--scenario, "${FLYDAR_SIM_SCENARIO}", --mavlink, "udpout://127.0.0.1:${FLYDAR_SIM_MAVLINK_PORT}",
-           --laser, pty, --laser-link, "${FLYDAR_SIM_LASER}", --dds, --truth, "${FLYDAR_OUT_DIR}/truth"]
+           --laser, pty, --laser-link, "${FLYDAR_SIM_LASER}", --dds, --dds-truth-only, --truth, "${FLYDAR_OUT_DIR}/truth"]
     after: [recorder, ground, slam, scan-assembler, rate-estimator, imu-gateway]
     restart: never
     ready_s: 1

@@ -39,7 +39,14 @@ class HealthSync {
     for (const auto& [reason, n] : s.rejected) push("r/" + reason, n, [&](std::uint64_t d) { h.reject(reason, d); });
     for (const auto& [reason, n] : s.dropped_samples) {
       if (reason == "partial_revolution") continue;  // the start-up half turn and the turn after a drop
-      push("d/" + reason, n, [&](std::uint64_t d) { h.drop(reason, d); });
+      // Only a sample given up for lack of time is lost; the others arrived while no heading was
+      // known (estimator not locked, before the first rate, revolution too slow on the ground) or
+      // belong to a revolution that cannot be complete: rejected, with their reason.
+      if (reason == "rate_timeout") {
+        push("d/" + reason, n, [&](std::uint64_t d) { h.drop(reason, d); });
+      } else {
+        push("rs/" + reason, n, [&](std::uint64_t d) { h.reject(reason, d); });
+      }
     }
   }
 

@@ -36,6 +36,7 @@ AppConfig load_app_config(const std::string& path, const std::string& scenario_o
   out.get("truth_dir", o.truth_dir);
   out.get("picture", o.picture);
   out.get("dds", o.dds);
+  out.get("dds_truth_only", o.dds_truth_only);
   out.get("laser_batch", o.laser_batch, 1, 100000);
   out.get("fast", o.fast);
   out.get("start", o.start);

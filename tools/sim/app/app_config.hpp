@@ -27,6 +27,7 @@ struct OutputConfig {
   std::string truth_dir;              // truth CSVs (rate, pose, laser), TUM trajectory, config
   std::string picture;                // PNG: world, flown trajectory, one revolution of laser hits
   bool dds = false;                   // publish ImuSample, RangeBatch and truth on DDS
+  bool dds_truth_only = false;        // with dds: truth only (the device streams go through the gateways)
   int laser_batch = 400;              // samples per RangeBatch (25 ms at 16 kHz)
   bool fast = false;                  // as fast as possible instead of real time
   std::string start = "";             // now | epoch | <ns>; default: now in real time, epoch with --fast

@@ -6,8 +6,10 @@ namespace flydar::sim::app {
 
 DdsOutput::DdsOutput(dds::Node& node, const AppConfig& c)
     : node_(node),
-      imu_(node.participant(), topics::kImu),
-      laser_(node.participant(), topics::kLaser),
+      imu_(c.output.dds_truth_only ? nullptr
+                                   : std::make_unique<dds::Writer<msg::ImuSample>>(node.participant(), topics::kImu)),
+      laser_(c.output.dds_truth_only ? nullptr
+                                     : std::make_unique<dds::Writer<msg::RangeBatch>>(node.participant(), topics::kLaser)),
       truth_rate_(node.participant(), topics::kTruthRate),
       truth_pose_(node.participant(), topics::kTruthPose),
       truth_laser_(node.participant(), topics::kTruthLaser),
@@ -21,8 +23,9 @@ void DdsOutput::on_truth(const TruthState& s) {
 }
 
 void DdsOutput::on_imu(const ImuMeasurement& m) {
+  if (!imu_) return;
   node_.health().in();
-  if (imu_.write(to_imu_sample(m))) {
+  if (imu_->write(to_imu_sample(m))) {
     node_.health().out();
   } else {
     node_.health().drop("imu write refused");
@@ -30,7 +33,9 @@ void DdsOutput::on_imu(const ImuMeasurement& m) {
 }
 
 void DdsOutput::publish_batch() {
-  if (laser_.write(batcher_.batch())) {
+  if (!laser_) {
+    // truth only
+  } else if (laser_->write(batcher_.batch())) {
     node_.health().out();
   } else {
     node_.health().drop("laser write refused");
@@ -47,7 +52,8 @@ void DdsOutput::finish(std::int64_t) {
 }
 
 std::string DdsOutput::summary() const {
-  return "dds: " + std::to_string(imu_.written()) + " ImuSample, " + std::to_string(laser_.written()) + " RangeBatch, " +
+  return "dds: " + std::to_string(imu_ ? imu_->written() : 0) + " ImuSample, " +
+         std::to_string(laser_ ? laser_->written() : 0) + " RangeBatch, " +
          std::to_string(truth_rate_.written()) + " truth states";
 }
 

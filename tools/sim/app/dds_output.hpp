@@ -1,6 +1,7 @@
 #pragma once
 // DDS output (node side): ImuSample on flydar/imu, RangeBatch on flydar/laser, and truth on
-// flydar/truth/rate, flydar/truth/pose, flydar/truth/laser, for tests that skip the gateways.
+// flydar/truth/rate, flydar/truth/pose, flydar/truth/laser, for tests that skip the gateways; truth
+// only when the device streams go through the gateways (they publish flydar/imu and flydar/laser).
 #include <memory>
 
 #include "app_config.hpp"
@@ -23,8 +24,8 @@ class DdsOutput : public Output {
  private:
   void publish_batch();
   dds::Node& node_;
-  dds::Writer<msg::ImuSample> imu_;
-  dds::Writer<msg::RangeBatch> laser_;
+  std::unique_ptr<dds::Writer<msg::ImuSample>> imu_;    // null when truth only
+  std::unique_ptr<dds::Writer<msg::RangeBatch>> laser_;
   dds::Writer<msg::TruthRate> truth_rate_;
   dds::Writer<msg::TruthPose> truth_pose_;
   dds::Writer<msg::TruthLaser> truth_laser_;

@@ -10,6 +10,7 @@
 // paces it against the host clock (or runs it as fast as possible).
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstring>
 #include <iostream>
@@ -51,6 +52,8 @@ std::int64_t start_instant(const OutputConfig& o) {
   return v;
 }
 
+bool start_was_now(const OutputConfig& o) { return (o.start.empty() && !o.fast) || o.start == "now"; }
+
 struct Flags {
   cli::CommonOptions common;
   std::string scenario;
@@ -89,6 +92,8 @@ void bind(CLI::App& app, AppConfig& c, Flags& f) {
   app.add_option("--truth", o.truth_dir, "write truth CSVs (rate, pose, laser), trajectory.tum and config.yaml here");
   app.add_option("--picture", o.picture, "write a PNG of the world, the flown trajectory and one revolution of laser hits");
   app.add_flag("--dds", o.dds, "publish ImuSample, RangeBatch and truth on DDS");
+  app.add_flag("--dds-truth-only", o.dds_truth_only,
+               "with --dds: publish only the truth (the gateways publish the device streams)");
   app.add_flag("--quiet", o.quiet, "no progress bar");
   app.add_flag("--print-config", f.print_config, "print the effective simulation configuration (YAML) and exit");
 }
@@ -118,6 +123,7 @@ int run(int argc, char** argv) {
   }
 
   std::unique_ptr<dds::Node> node;
+  if (cfg.output.dds_truth_only && !cfg.output.dds) throw cli::UsageError("--dds-truth-only needs --dds");
   if (cfg.output.dds) {
     node = std::make_unique<dds::Node>("sim", flags.common);
   } else {
@@ -152,7 +158,12 @@ int run(int argc, char** argv) {
 
   const auto total_ms = static_cast<std::uint64_t>(sim->duration_s() * 1000.0);
   Progress progress("flydar-sim", total_ms, cfg.output.quiet || !writes_files(cfg.output));
-  const std::int64_t wall0 = monotonic_now_ns();
+  // Real time is anchored at t = 0 = start_ns. With --start now that instant lies before the set-up
+  // above (participant, world, outputs: tens of ms); pacing from the end of the set-up would emit
+  // every device sample that much later than its truth stamp, and the receivers' clock mappers would
+  // take the lag for the device clock. The first pass catches up the set-up time instead.
+  const std::int64_t setup_ns = std::clamp<std::int64_t>(host_now_ns() - sim->start_ns(), 0, 10 * kNsPerSec);
+  const std::int64_t wall0 = monotonic_now_ns() - (start_was_now(cfg.output) ? setup_ns : 0);
   constexpr std::int64_t kFastChunkNs = 50'000'000;
   while (!sim->done() && !shutdown::requested()) {
     const std::int64_t target = cfg.output.fast ? sim->now_ns() + kFastChunkNs

@@ -229,5 +229,38 @@ TEST(SimApp, DdsSamples) {
   EXPECT_GT(rates.size(), 400u);
 }
 
+// In front of the gateways the simulator publishes only the truth: flydar/imu and flydar/laser
+// belong to the gateways, and a second writer there would interleave two streams.
+TEST(SimApp, DdsTruthOnlyLeavesTheDeviceTopicsToTheGateways) {
+  const int domain = flydar::testing::unique_domain();
+  dds::ParticipantOptions po;
+  po.name = "sim-test";
+  po.domain = domain;
+  dds::Participant part(po);
+  dds::Reader<msg::ImuSample> imu(part, topics::kImu);
+  dds::Reader<msg::RangeBatch> laser(part, topics::kLaser);
+  dds::Reader<msg::TruthRate> truth(part, topics::kTruthRate);
+  ChildProcess p(kSim, {"--duration", "3", "--dds", "--dds-truth-only"}, {{"FLYDAR_DDS_DOMAIN", std::to_string(domain)}});
+  std::vector<msg::ImuSample> imus;
+  std::vector<msg::RangeBatch> batches;
+  std::vector<msg::TruthRate> rates;
+  const auto end = std::chrono::steady_clock::now() + 30s;
+  while (std::chrono::steady_clock::now() < end && p.running()) {
+    imu.take(imus), laser.take(batches), truth.take(rates);
+    std::this_thread::sleep_for(20ms);
+  }
+  std::this_thread::sleep_for(300ms);
+  imu.take(imus), laser.take(batches), truth.take(rates);
+  EXPECT_EQ(p.wait(10s), 0) << p.stderr_text();
+  EXPECT_GT(rates.size(), 200u);
+  EXPECT_TRUE(imus.empty());
+  EXPECT_TRUE(batches.empty());
+}
+
+TEST(SimApp, DdsTruthOnlyNeedsDds) {
+  ChildProcess p(kSim, {"--duration", "1", "--dds-truth-only"});
+  EXPECT_EQ(p.wait(10s), 2) << p.stderr_text();
+}
+
 }  // namespace
 }  // namespace flydar::sim

@@ -30,9 +30,11 @@ std::string format_utc(std::int64_t utc_ns);
 //
 // Model: arrival = device * (1 + drift) + offset + delay, where delay >= 0 is transport latency
 // and jitter. The least-delayed arrivals form a lower envelope of (arrival - device); the mapper
-// keeps the minimum of each `bucket_s` window over the last `window_buckets` windows and fits a
-// line through those minima (offset and drift), so queueing delays and bursts do not leak into
-// the mapping. Before two windows exist it uses the running minimum offset alone. A mapped time
+// keeps the minimum of each `bucket_s` window over the last `window_buckets` windows and fits the
+// line under those minima closest to them (offset and drift), so queueing delays, bursts and whole
+// windows delayed by a stalled sender do not leak into
+// the mapping; the line moves only when a window closes, so consecutive stamps keep the device's
+// spacing. Before two windows exist it uses the running minimum offset alone. A mapped time
 // is never later than the arrival it came with. A device clock that jumps backwards (or forwards
 // by more than `reset_jump_s`) restarts the fit and is counted.
 class ClockMapper {
@@ -42,6 +44,7 @@ class ClockMapper {
     int window_buckets = 40;        // windows kept for the drift fit (20 s by default)
     double reset_jump_s = 5.0;      // device-time discontinuity that restarts the mapping, s
     double min_latency_s = 0.0;     // known minimum transport latency subtracted from arrivals, s
+    double max_drift_ppm = 1000.0;  // larger drifts are not believed (crystals: tens of ppm)
   };
   struct Stats {
     std::uint64_t samples = 0;

@@ -128,6 +128,8 @@ RunSummary evaluate(const std::string& mcap_path, const Options& o) {
   std::vector<double> gyro_t, gyro_hz;
   std::uint64_t points = 0, saturated = 0;
   std::int64_t first_ns = 0, last_ns = 0;
+  bool have_offset = false;
+  std::int64_t last_offset = 0;
 
   mcap::MessageView m;
   auto cursor = reader.messages();
@@ -180,6 +182,16 @@ RunSummary evaluate(const std::string& mcap_path, const Options& o) {
       if (decode<msg::ImuSamplePubSubType>(m, e)) {
         seqs[topic].push_back(e.seq());
         if (e.gyro_clipping() & 4) saturated++;
+        // The host stamp minus the device clock changes only by the drift (ppm) between samples
+        // of a good clock mapping; a step moves every later stamp and shows as a rate spike.
+        const std::int64_t offset = ns(e.stamp()) - static_cast<std::int64_t>(e.device_time_us()) * 1000;
+        if (have_offset) {
+          const double step_us = std::abs(static_cast<double>(offset - last_offset)) / 1e3;
+          s.imu_mapping_max_step_us = std::max(s.imu_mapping_max_step_us, step_us);
+          if (step_us > 100.0) s.imu_mapping_steps++;
+        }
+        have_offset = true;
+        last_offset = offset;
         if (e.seq() % 4 == 0) {
           gyro_t.push_back(static_cast<double>(ns(e.stamp())));
           gyro_hz.push_back(rad_s_to_hz(e.gyro().z()));
@@ -209,6 +221,12 @@ RunSummary evaluate(const std::string& mcap_path, const Options& o) {
   for (const auto& [name, h] : health) {
     if (name == "recorder") continue;  // its drops are counted per topic above
     s.service_dropped[name] = h.dropped();
+    std::string reasons;
+    for (const auto& c : h.dropped_by_reason()) {
+      if (!reasons.empty()) reasons += ", ";
+      reasons += std::string(c.name().c_str()) + " " + std::to_string(c.value());
+    }
+    s.service_drop_reasons[name] = reasons;
   }
   if (s.scans) s.mean_points_per_scan = static_cast<double>(points) / static_cast<double>(s.scans);
   const auto imu_n = s.topics.count("flydar/imu") ? s.topics["flydar/imu"].messages : 0;
@@ -282,6 +300,9 @@ std::string format(const RunSummary& s) {
   std::snprintf(b, sizeof b, "  heading           RMS error %.2f deg over %llu ticks; gyro saturated in %.0f%% of IMU samples\n",
                 s.heading_rms_deg, static_cast<unsigned long long>(s.heading_samples), 100.0 * s.gyro_saturated_fraction);
   o << b;
+  std::snprintf(b, sizeof b, "  IMU clock mapping largest step %.0f us, %llu steps over 100 us\n", s.imu_mapping_max_step_us,
+                static_cast<unsigned long long>(s.imu_mapping_steps));
+  o << b;
   std::snprintf(b, sizeof b, "  scans             %llu, %.0f points each on average\n",
                 static_cast<unsigned long long>(s.scans), s.mean_points_per_scan);
   o << b;
@@ -300,8 +321,11 @@ std::string format(const RunSummary& s) {
   }
   for (const auto& [svc, d] : s.service_dropped) {
     if (!d) continue;
-    std::snprintf(b, sizeof b, "    %s reported %llu dropped\n", svc.c_str(), static_cast<unsigned long long>(d));
+    std::snprintf(b, sizeof b, "    %s reported %llu dropped", svc.c_str(), static_cast<unsigned long long>(d));
     o << b;
+    const auto r = s.service_drop_reasons.find(svc);
+    if (r != s.service_drop_reasons.end() && !r->second.empty()) o << " (" << r->second << ")";
+    o << "\n";
   }
   for (const auto& n : s.notes) o << "  note: " << n << "\n";
   return o.str();

@@ -23,6 +23,8 @@ struct RunSummary {
   std::uint64_t rate_ticks = 0, rate_tracking = 0;
   double rate_rms_hz = 0.0, rate_max_abs_hz = 0.0;
   double heading_rms_deg = 0.0;
+  double imu_mapping_max_step_us = 0.0;  // largest change of (host stamp - device time) between IMU samples
+  std::uint64_t imu_mapping_steps = 0;   // changes over 100 us
   std::uint64_t heading_samples = 0;
   double gyro_saturated_fraction = 0.0;
   // scans and SLAM
@@ -36,6 +38,7 @@ struct RunSummary {
   // loss
   std::map<std::string, TopicLoss> topics;
   std::map<std::string, std::uint64_t> service_dropped;  // last Health of each service
+  std::map<std::string, std::string> service_drop_reasons;  // "reason n, reason n" of that Health
   std::uint64_t total_lost() const;
   double duration_s = 0.0;
   std::vector<std::string> notes;  // e.g. "no truth in the recording"
