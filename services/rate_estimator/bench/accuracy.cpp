@@ -1,10 +1,11 @@
 // bench-rate-accuracy: both estimators on the rig, hover and survey scenarios, measured against
 // truth and against the Cramér-Rao bound, plus a sweep of magnetometer rate and noise.
 //
-//   bench-rate-accuracy [--synthetic] [--seeds N] [--write DIR] [--no-sweep]
+//   bench-rate-accuracy [--synthetic] [--seeds N] [--write DIR] [--no-sweep] [--transport-ms MS]
 //
 // --write DIR leaves imu.csv, rate.csv (truth) and est_<method>.csv per scenario in DIR/<scenario>/
 // for flydar-eval-rate (the figures).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -102,6 +103,10 @@ int main(int argc, char** argv) {
   std::string config_path, only;
   app.add_option("--config", config_path, "rate estimator YAML (as flydar-rate-estimator --config)");
   app.add_option("--scenario", only, "only this scenario (rig, hover, survey)");
+  double transport_ms = 1.0;
+  app.add_option("--transport-ms", transport_ms, "simulator: autopilot -> gateway latency, stays in the stamps")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   CLI11_PARSE(app, argc, argv);
   if (!config_path.empty()) {
     ConfigMap map = ConfigMap::load_file(config_path);
@@ -110,16 +115,17 @@ int main(int argc, char** argv) {
   }
   synthetic = synthetic || !bench::have_simulator();
 
+  // NaN (never tracked) counts as the worst value.
   auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
+    std::sort(v.begin(), v.end(), [](double a, double b) { return std::isnan(b) ? !std::isnan(a) : a < b; });
     return v.empty() ? std::nan("") : v[v.size() / 2];
   };
 
-  std::printf("## Accuracy (%s, %d seed%s; medians over seeds)\n\n", synthetic ? "synthetic look-alikes" : "simulator",
-              seeds, seeds > 1 ? "s" : "");
+  std::printf("## Accuracy (%s, %d seed%s; medians over seeds; transport %.1f ms)\n\n",
+              synthetic ? "synthetic look-alikes" : "simulator", seeds, seeds > 1 ? "s" : "", transport_ms);
   std::printf("| scenario | method | RMS rate error (Hz) | max (Hz) | steady RMS (Hz) | steady std (Hz) | CRB 1 s (Hz) |"
-              " std / CRB | settling to 1%% (s) | heading RMS (deg) | tracking |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+              " std / CRB | settling to 1%% (s) | heading RMS (deg) | heading mean (deg) | tracking |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string name : {"rig", "hover", "survey"}) {
     if (!only.empty() && name != only) continue;
     std::map<Variant, std::vector<eval::Metrics>> all;
@@ -128,6 +134,7 @@ int main(int argc, char** argv) {
       bench::ScenarioOptions so;
       so.seed = static_cast<std::uint64_t>(seed);
       so.synthetic = synthetic;
+      so.transport_s = transport_ms * 1e-3;
       bench::Scenario s;
       try {
         s = bench::make_scenario(name, so);
@@ -154,12 +161,13 @@ int main(int argc, char** argv) {
       };
       const double bound = m == Variant::Paper ? crb1 : crb2;
       const double std_hz = med([](const eval::Metrics& e) { return e.steady_std_hz; });
-      std::printf("| %s | %s | %.4f | %.3f | %.4f | %.4f | %.5f | %.2f | %.3f | %.2f | %.1f%% |\n", name.c_str(),
+      std::printf("| %s | %s | %.4f | %.3f | %.4f | %.4f | %.5f | %.2f | %.3f | %.2f | %.2f | %.1f%% |\n", name.c_str(),
                   name_of(m), med([](const eval::Metrics& e) { return e.rms_rate_hz; }),
                   med([](const eval::Metrics& e) { return e.max_abs_rate_hz; }),
                   med([](const eval::Metrics& e) { return e.steady_rms_hz; }), std_hz, bound, std_hz / bound,
                   med([](const eval::Metrics& e) { return e.settling_median_s; }),
                   med([](const eval::Metrics& e) { return e.heading_rms_deg; }),
+                  med([](const eval::Metrics& e) { return e.heading_bias_deg; }),
                   100 * med([](const eval::Metrics& e) { return e.tracking_fraction; }));
     }
   }
@@ -170,21 +178,28 @@ int main(int argc, char** argv) {
               " like-for-like row.\n");
 
   if (no_sweep) return 0;
-  std::printf("\n## Magnetometer rate and noise sweep (rig)\n\n");
-  std::printf("| mag rate (Hz) | noise (mG) | paper RMS (Hz) | own RMS (Hz) | own, no accel RMS (Hz) | paper steady std |"
-              " own steady std | own, no accel steady std | CRB 1 s (2 axes) |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("\n## Magnetometer rate and noise sweep (rig, seed 1)\n\n");
+  std::printf("Each cell: RMS rate error in Hz (fraction of the scored time spent tracking). NaN: never tracked.\n\n");
+  std::printf("| mag rate (Hz) | noise (mG) | paper | own | own, no accel | own heading RMS (deg) | own steady std (Hz) |"
+              " own, no accel steady std (Hz) | CRB 1 s, 2 axes (Hz) |\n|---|---|---|---|---|---|---|---|---|\n");
   for (double hz : {50.0, 100.0, 150.0}) {
-    for (double k : {1.0, 3.0, 10.0, 30.0}) {
+    for (double k : {1.0, 3.0, 10.0, 30.0, 100.0}) {
       bench::ScenarioOptions so;
       so.mag_hz = hz;
       so.noise_scale = k;
       so.synthetic = synthetic;
+      so.transport_s = transport_ms * 1e-3;
       const auto s = bench::make_scenario("rig", so);
       const auto mp = eval::compute_metrics(run(Variant::Paper, s, false).series, s.truth, scored(s));
       const auto mo = eval::compute_metrics(run(Variant::Own, s, false).series, s.truth, scored(s));
       const auto mm = eval::compute_metrics(run(Variant::OwnMag, s, false).series, s.truth, scored(s));
-      std::printf("| %.0f | %.1f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %.5f |\n", hz, s.mag_noise_g * 1e3,
-                  mp.rms_rate_hz, mo.rms_rate_hz, mm.rms_rate_hz, mp.steady_std_hz, mo.steady_std_hz, mm.steady_std_hz,
+      auto cell = [](const eval::Metrics& m) {
+        char buf[48];
+        std::snprintf(buf, sizeof buf, "%.4f (%.0f%%)", m.rms_rate_hz, 100 * m.tracking_fraction);
+        return std::string(buf);
+      };
+      std::printf("| %.0f | %.1f | %s | %s | %s | %.2f | %.4f | %.4f | %.5f |\n", hz, s.mag_noise_g * 1e3, cell(mp).c_str(),
+                  cell(mo).c_str(), cell(mm).c_str(), mo.heading_rms_deg, mo.steady_std_hz, mm.steady_std_hz,
                   eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 2));
     }
   }

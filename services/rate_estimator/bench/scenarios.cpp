@@ -93,7 +93,8 @@ Scenario simulated(const std::string& name, const ScenarioOptions& o) {
   const auto world = sim::World::load(cfg.world);
   const sim::Recording rec = sim::simulate(cfg, world, /*laser=*/false);
 
-  // Through the wire format and the gateway, exactly as live (1 ms transport latency).
+  // Through the wire format and the gateway, exactly as live (transport latency o.transport_s: the
+  // clock mapper maps the device clock onto the least-delayed arrivals, so it stays in the stamps).
   sim::mavlink::Framer framer(2, 1, 1);
   mavlink::Parser parser;
   imu::SampleBuilder builder;
@@ -103,7 +104,7 @@ Scenario simulated(const std::string& name, const ScenarioOptions& o) {
   for (const auto& m : rec.imu) {
     const auto bytes = framer.frame(sim::mavlink::kHighresImu, sim::mavlink::pack_highres_imu(m));
     parser.feed(bytes, [&](const mavlink::Frame& f) {
-      auto r = builder.add(f, m.t_ns + kNsPerMs);
+      auto r = builder.add(f, m.t_ns + s_to_ns(o.transport_s));
       if (r.sample) s.samples.push_back(io::to_input(*r.sample));
     });
   }

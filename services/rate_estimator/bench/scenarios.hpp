@@ -15,6 +15,7 @@ struct ScenarioOptions {
   double noise_scale = 1;   // multiplies the magnetometer noise
   std::uint64_t seed = 1;
   bool synthetic = false;   // force the synthetic look-alike even with the simulator
+  double transport_s = 1e-3;  // simulator: autopilot -> gateway latency (the clock mapper cannot see it)
 };
 
 struct Scenario {

@@ -130,6 +130,7 @@ Metrics compute_metrics(const EstimateSeries& est, const TruthSeries& truth, con
   }
   if (first == est.t_s.size()) return m;
   m.first_lock_s = est.t_s[first] - est.t_s.front();
+  m.max_abs_rate_hz = 0;
 
   double se = 0, sh = 0, bh = 0;
   std::size_t n = 0, nh = 0, tracking = 0;

@@ -68,3 +68,22 @@ TEST(Metrics, SettlingTimeOfALaggingEstimate) {
   // Lag error = truth(t) - truth(t - 0.1) = e^{-(t-10)/0.2} (e^{0.5} - 1) < 0.01 for t - 10 > 0.83 s.
   EXPECT_NEAR(m.settling_s[0], 0.2 * std::log((std::exp(0.5) - 1) / 0.01), 0.01);
 }
+
+TEST(Metrics, AnEstimateThatNeverTracksHasNoErrorsToScore) {
+  const TruthSeries truth = staircase_truth();
+  EstimateSeries e;
+  for (int i = 0; i < 4000; ++i) {
+    const double t = i * 0.005;
+    e.t_s.push_back(t);
+    e.rate_hz.push_back(truth.rate_hz(t));  // right, but it never says it is tracking
+    e.heading_rad.push_back(truth.heading_rad(t));
+    e.tracking.push_back(0);
+    e.heading_valid.push_back(1);
+  }
+  const Metrics m = compute_metrics(e, truth);
+  EXPECT_EQ(m.tracking_fraction, 0.0);
+  EXPECT_LT(m.first_lock_s, 0.0);
+  EXPECT_TRUE(std::isnan(m.rms_rate_hz));  // not a flattering 0
+  EXPECT_TRUE(std::isnan(m.steady_std_hz));
+  EXPECT_TRUE(std::isnan(m.heading_rms_deg));
+}

@@ -61,20 +61,23 @@ struct MetricsConfig {
   double to_s = std::numeric_limits<double>::quiet_NaN();
 };
 
+// An estimate that never says "tracking" has no errors to score: its error figures are NaN (not
+// a flattering 0) and tracking_fraction 0.
 struct Metrics {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::size_t ticks = 0;
   double first_lock_s = -1;        // first tracking tick, s after the estimate's first tick
   double tracking_fraction = 0;    // of ticks after the first lock
-  double rms_rate_hz = 0;
-  double max_abs_rate_hz = 0;
+  double rms_rate_hz = kNaN;
+  double max_abs_rate_hz = kNaN;
   std::size_t steady_ticks = 0;
-  double steady_rms_hz = 0;
-  double steady_std_hz = 0;        // segment means removed
-  double steady_bias_hz = 0;       // mean error in steady state
-  double heading_rms_deg = 0;
-  double heading_bias_deg = 0;
+  double steady_rms_hz = kNaN;
+  double steady_std_hz = kNaN;     // segment means removed
+  double steady_bias_hz = kNaN;    // mean error in steady state
+  double heading_rms_deg = kNaN;
+  double heading_bias_deg = kNaN;
   std::vector<double> settling_s;  // one per command step (NaN: never settled)
-  double settling_median_s = 0;
+  double settling_median_s = kNaN;
 };
 
 Metrics compute_metrics(const EstimateSeries& est, const TruthSeries& truth, const MetricsConfig& config = {});
