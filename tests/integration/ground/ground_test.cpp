@@ -352,7 +352,8 @@ TEST(GroundTwoProcess, TerminalKeysSnapshotAndQuit) {
   };
   EXPECT_TRUE(read_until("MAP       60 x 40 cells", 20s)) << screen.substr(screen.size() > 3000 ? screen.size() - 3000 : 0);
   EXPECT_NE(screen.find("\x1b[H\x1b[2J"), std::string::npos);  // redrawn in place
-  EXPECT_NE(screen.find("[s] snapshot   [q] quit"), std::string::npos);
+  // The frame may arrive in pieces: the key line comes after the map line.
+  EXPECT_TRUE(read_until("[s] snapshot   [q] quit", 5s));
   ASSERT_EQ(::write(master, "s", 1), 1);
   EXPECT_TRUE(read_until("snapshot (key)", 10s));
   EXPECT_FALSE(find_file(dir, "_map.yaml").empty());
