@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -102,9 +103,9 @@ int main(int argc, char** argv) {
     }
     if (!out_dir.empty()) fs::create_directories(out_dir);
     std::printf("data: %s\n", data.c_str());
-    std::printf("%-18s %-5s %-21s %-21s %-15s %-15s %8s %8s %7s %6s %6s\n", "dataset", "odom", "trans err m (ours)",
-                "trans err m (carto)", "rot deg (ours)", "rot deg (carto)", "ratio", "carto", "RSS MB", "loops",
-                "nodes");
+    std::printf("%-18s %-5s %-21s %-21s %-15s %-15s %8s %8s %8s %7s %6s %6s %10s\n", "dataset", "odom", "trans err m (ours)",
+                "trans err m (carto)", "rot deg (ours)", "rot deg (carto)", "ratio", "cpu", "carto", "RSS MB", "loops",
+                "nodes", "relations");
     int failures = 0;
     for (const auto& d : kDatasets) {
       if (("," + datasets + ",").find("," + d.name + ",") == std::string::npos) continue;
@@ -142,7 +143,7 @@ int main(int argc, char** argv) {
         }
         std::istringstream in(text);
         std::string key;
-        double t = 0, ts = 0, r = 0, rs = 0, dur = 0, loops = 0, nodes = 0, v = 0;
+        double t = 0, ts = 0, r = 0, rs = 0, dur = 0, loops = 0, nodes = 0, n = 0, missing = 0, v = 0;
         while (in >> key >> v) {
           if (key == "t") t = v;
           if (key == "ts") ts = v;
@@ -151,6 +152,8 @@ int main(int argc, char** argv) {
           if (key == "dur") dur = v;
           if (key == "loops") loops = v;
           if (key == "nodes") nodes = v;
+          if (key == "n") n = v;
+          if (key == "missing") missing = v;
         }
         char ours_t[32], carto_t[32], ours_r[32], carto_r[32], carto_ratio[16];
         std::snprintf(ours_t, sizeof ours_t, "%.4f +- %.4f", t, ts);
@@ -162,9 +165,14 @@ int main(int argc, char** argv) {
         } else {
           std::snprintf(carto_ratio, sizeof carto_ratio, "-");
         }
-        std::printf("%-18s %-5s %-21s %-21s %-15s %-15s %7.1fx %8s %7.0f %6.0f %6.0f%s\n", d.title.c_str(),
-                    odom ? "on" : "off", ours_t, carto_t, ours_r, carto_r, dur / wall, carto_ratio,
-                    static_cast<double>(ru.ru_maxrss) / 1024.0, loops, nodes, t <= d.carto_t ? "" : "  (worse)");
+        // "ratio": data duration / wall time; "cpu": data duration / CPU time of the child (the
+        // figure to compare on a shared machine).
+        const double cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                           1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+        std::printf("%-18s %-5s %-21s %-21s %-15s %-15s %7.1fx %7.1fx %8s %7.0f %6.0f %6.0f %5.0f/%-4.0f%s\n", d.title.c_str(),
+                    odom ? "on" : "off", ours_t, carto_t, ours_r, carto_r, dur / wall, dur / std::max(cpu, 1e-3),
+                    carto_ratio,
+                    static_cast<double>(ru.ru_maxrss) / 1024.0, loops, nodes, n, n + missing, t <= d.carto_t ? "" : "  (worse)");
         std::fflush(stdout);
       }
     }

@@ -8,19 +8,19 @@
 namespace flydar::slam {
 namespace {
 
-std::uint8_t to_byte(float p) {
-  return static_cast<std::uint8_t>(std::lround(255.0f * (p - kMinProbability) / (kMaxProbability - kMinProbability)));
+std::uint8_t to_byte(float p, float floor) {
+  return static_cast<std::uint8_t>(std::lround(255.0f * std::max(p - floor, 0.0f) / (kMaxProbability - floor)));
 }
 
 }  // namespace
 
-FastMatcher::FastMatcher(const ProbabilityGrid& grid, int depth)
-    : resolution_(grid.resolution()), origin_(grid.origin()), width_(grid.width()), height_(grid.height()) {
+FastMatcher::FastMatcher(const ProbabilityGrid& grid, int depth, float floor)
+    : resolution_(grid.resolution()), floor_(std::clamp(floor, kMinProbability, kMaxProbability - 0.01f)), origin_(grid.origin()), width_(grid.width()), height_(grid.height()) {
   Level base;
   base.width = width_;
   base.height = height_;
   base.cells.resize(static_cast<std::size_t>(width_) * height_);
-  for (std::size_t i = 0; i < base.cells.size(); ++i) base.cells[i] = to_byte(value_to_probability(grid.values()[i]));
+  for (std::size_t i = 0; i < base.cells.size(); ++i) base.cells[i] = to_byte(value_to_probability(grid.values()[i]), floor_);
   levels_.push_back(std::move(base));
   // Level h from level h-1: max of four blocks of 2^(h-1) cells (a block starting at x covers
   // cells x .. x + 2^h - 1, so the grid grows by 2^(h-1) on the low side).
@@ -58,18 +58,22 @@ float FastMatcher::score(const Level& level, const std::vector<Eigen::Array2i>& 
 }
 
 MatchResult FastMatcher::match(const Rigid2& initial, const PointCloud& points, const FastMatchOptions& options) const {
-  return search(initial, points, options.linear_window_m, options.angular_window_rad, options.min_score,
-                options.min_angular_step_rad);
+  return search(initial, points, options);
 }
 
 MatchResult FastMatcher::match_full(const PointCloud& points, double min_score) const {
   const Eigen::Vector2d center = origin_ + 0.5 * resolution_ * Eigen::Vector2d(width_, height_);
   const double window = 0.5 * resolution_ * std::max(width_, height_);
-  return search(Rigid2{center.x(), center.y(), 0.0}, points, window, std::numbers::pi, min_score, 0.0);
+  FastMatchOptions options;
+  options.linear_window_m = window;
+  options.angular_window_rad = std::numbers::pi;
+  options.min_score = min_score;
+  return search(Rigid2{center.x(), center.y(), 0.0}, points, options);
 }
 
-MatchResult FastMatcher::search(const Rigid2& initial, const PointCloud& points, double linear_window_m,
-                                double angular_window_rad, double min_score, double min_step) const {
+MatchResult FastMatcher::search(const Rigid2& initial, const PointCloud& points, const FastMatchOptions& options) const {
+  const double linear_window_m = options.linear_window_m, angular_window_rad = options.angular_window_rad;
+  const double min_score = options.min_score, min_step = options.min_angular_step_rad;
   MatchResult result;
   if (points.empty() || levels_.empty()) return result;
   const double step = std::max(angular_step_for(points, resolution_), min_step);
@@ -95,13 +99,29 @@ MatchResult FastMatcher::search(const Rigid2& initial, const PointCloud& points,
     angles.push_back(theta);
   }
 
+  // Prior weight of the block of 2^h x 2^h offsets starting at (dx, dy): its offset nearest to 0.
+  const bool penalised = options.translation_cost > 0.0 || options.rotation_cost > 0.0;
+  auto nearest = [&](int d, int h) {
+    const int last = std::min(d + (1 << h) - 1, n_linear);
+    return d > 0 ? d : (last < 0 ? -last : 0);
+  };
+  auto weight = [&](int a, int dx, int dy, int h) {
+    if (!penalised) return 1.0f;
+    const double t = resolution_ * std::hypot(nearest(dx, h), nearest(dy, h));
+    const double c = options.translation_cost * t + options.rotation_cost * std::abs(angles[a] - initial.theta);
+    return static_cast<float>(std::exp(-c * c));
+  };
+  auto bounded = [&](int a, int dx, int dy, int h) -> Candidate {
+    return {a, dx, dy, weight(a, dx, dy, h) * score(levels_[h], scans[a], dx, dy)};
+  };
+
   // Lowest-resolution candidates: blocks of 2^top translations covering the window.
   const int block = 1 << top;
   std::vector<Candidate> candidates;
   for (int a = 0; a < static_cast<int>(scans.size()); ++a) {
     for (int dy = -n_linear; dy <= n_linear; dy += block) {
       for (int dx = -n_linear; dx <= n_linear; dx += block) {
-        candidates.push_back({a, dx, dy, score(levels_[top], scans[a], dx, dy)});
+        candidates.push_back(bounded(a, dx, dy, top));
       }
     }
   }
@@ -112,7 +132,7 @@ MatchResult FastMatcher::search(const Rigid2& initial, const PointCloud& points,
   };
   std::sort(candidates.begin(), candidates.end(), by_score);
 
-  const auto normalized_min = static_cast<float>((min_score - double{kMinProbability}) / double{kMaxProbability - kMinProbability});
+  const auto normalized_min = static_cast<float>((min_score - double{floor_}) / double{kMaxProbability - floor_});
   Candidate best{0, 0, 0, normalized_min};
   bool found = false;
   std::function<void(const std::vector<Candidate>&, int)> expand = [&](const std::vector<Candidate>& list, int h) {
@@ -130,7 +150,7 @@ MatchResult FastMatcher::search(const Rigid2& initial, const PointCloud& points,
         for (int i = 0; i < 2; ++i) {
           const int dx = c.dx + i * half, dy = c.dy + j * half;
           if (dx > n_linear || dy > n_linear) continue;
-          children.push_back({c.angle, dx, dy, score(levels_[h - 1], scans[c.angle], dx, dy)});
+          children.push_back(bounded(c.angle, dx, dy, h - 1));
         }
       }
       std::sort(children.begin(), children.end(), by_score);
@@ -140,7 +160,7 @@ MatchResult FastMatcher::search(const Rigid2& initial, const PointCloud& points,
   expand(candidates, top);
   if (!found) return result;
   result.ok = true;
-  result.score = kMinProbability + best.score * (kMaxProbability - kMinProbability);
+  result.score = floor_ + score(levels_[0], scans[best.angle], best.dx, best.dy) * (kMaxProbability - floor_);
   result.pose = {initial.x + best.dx * resolution_, initial.y + best.dy * resolution_, normalize_angle(angles[best.angle])};
   return result;
 }

@@ -1,9 +1,10 @@
 #include "flydar/slam/local_tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "flydar/common/time.hpp"
-#include "flydar/slam/correlative_matcher.hpp"
+#include "flydar/slam/fast_matcher.hpp"
 #include "flydar/slam/point_filter.hpp"
 #include "flydar/slam/refine_matcher.hpp"
 
@@ -27,21 +28,32 @@ LocalTracker::LocalTracker(const SlamConfig& config)
 Rigid2 LocalTracker::predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const {
   if (!have_pose_) return Rigid2::identity();
   if (odometry && last_odometry_) return last_pose_ * (last_odometry_->inverse() * *odometry);
-  // Constant velocity, measured over at least kBaseline s of recent poses (scan stamps can come in
-  // bursts a millisecond apart); no extrapolation over long gaps.
-  constexpr double kBaseline = 0.2, kMaxHistory = 1.0, kMaxExtrapolation = 0.5;
-  if (!config_.constant_velocity) return last_pose_;
-  const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
-  for (auto it = history_.rbegin(); it != history_.rend(); ++it) {
-    const double base = ns_to_s(last_stamp_ns_ - it->first);
-    if (base > kMaxHistory) break;
-    if (base >= kBaseline) {
-      const Rigid2 delta = it->second.inverse() * last_pose_;
-      const double k = std::min(dt, kMaxExtrapolation) / base;
-      return last_pose_ * Rigid2{delta.x * k, delta.y * k, delta.theta * k};
-    }
+  // Constant velocity per scan: the mean motion between consecutive scans over the last
+  // `velocity_scans` scans. Per scan rather than per second because some logs stamp their scans in
+  // bursts (Intel: several scans a millisecond apart, then a gap) while the scans themselves come
+  // at a steady rate. No extrapolation across a gap in the data.
+  if (config_.velocity_scans <= 0 || history_.size() < 2) return last_pose_;
+  if (ns_to_s(stamp_ns - last_stamp_ns_) > config_.velocity_max_gap_s) return last_pose_;
+  const std::size_t k = std::min(history_.size() - 1, static_cast<std::size_t>(config_.velocity_scans));
+  const auto& from = history_[history_.size() - 1 - k];
+  if (ns_to_s(last_stamp_ns_ - from.first) > config_.velocity_max_gap_s * static_cast<double>(k)) return last_pose_;
+  const Rigid2 delta = from.second.inverse() * last_pose_;
+  const double f = 1.0 / static_cast<double>(k);
+  return last_pose_ * Rigid2{delta.x * f, delta.y * f, delta.theta * f};
+}
+
+const FastMatcher& LocalTracker::target_matcher(const Submap& target) {
+  // Rebuilt when the target changes or has taken `local_matcher_rebuild_nodes` more scans: between
+  // rebuilds the search misses the newest few scans of a submap of 90 or more; the refinement
+  // always runs on the current grid.
+  if (!matcher_ || matcher_target_ != &target ||
+      target.num_scans - matcher_scans_ >= std::max(config_.local_matcher_rebuild_nodes, 1)) {
+    matcher_ = std::make_unique<FastMatcher>(target.grid, config_.local_branch_depth,
+                                             static_cast<float>(config_.local_score_floor));
+    matcher_target_ = &target;
+    matcher_scans_ = target.num_scans;
   }
-  return last_pose_;
+  return *matcher_;
 }
 
 bool LocalTracker::motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const {
@@ -62,8 +74,8 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   if (const Submap* target = submaps_.target()) {
     const PointCloud points = adaptive_voxel_filter(data.returns, config_.match_points_min,
                                                     static_cast<float>(config_.match_voxel_max_m));
-    CorrelativeOptions co;
     const double dt = have_pose_ ? ns_to_s(stamp_ns - last_stamp_ns_) : 1.0;
+    FastMatchOptions co;
     co.linear_window_m = std::min(config_.correlative_linear_window_m + config_.correlative_linear_rate_m_s * dt,
                                   config_.correlative_linear_window_max_m);
     co.angular_window_rad =
@@ -72,9 +84,11 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
     co.min_angular_step_rad = config_.correlative_min_angular_step_rad;
     co.translation_cost = config_.correlative_translation_cost;
     co.rotation_cost = config_.correlative_rotation_cost;
+    co.min_score = kMinProbability;
     Rigid2 start = prediction;
     if (co.linear_window_m > 0.0 || co.angular_window_rad > 0.0) {
-      start = correlative_match(target->grid, prediction, points, co).pose;
+      const MatchResult coarse = target_matcher(*target).match(prediction, points, co);
+      if (coarse.ok) start = coarse.pose;
     }
     RefineOptions ro;
     ro.occupied_weight = config_.refine_occupied_weight;
@@ -101,7 +115,7 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   result.local_pose = pose;
 
   history_.emplace_back(stamp_ns, pose);
-  while (history_.size() > 2 && ns_to_s(stamp_ns - history_.front().first) > 1.0) history_.pop_front();
+  while (history_.size() > static_cast<std::size_t>(std::max(config_.velocity_scans, 1)) + 1) history_.pop_front();
   last_stamp_ns_ = stamp_ns;
   last_pose_ = pose;
   last_odometry_ = odometry;

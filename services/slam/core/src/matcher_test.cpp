@@ -136,5 +136,39 @@ TEST(FastMatcher, FullSearchFindsThePoseWithoutAGuess) {
   EXPECT_NEAR(normalize_angle(m.pose.theta - truth.theta), 0.0, 0.02);
 }
 
+TEST(FastMatcher, PriorOnTheOffsetMatchesTheExhaustiveSearch) {
+  // The local search: branch and bound with a prior on the offset from the prediction returns the
+  // optimum of the exhaustive, equally weighted search (the bound of a block uses its nearest offset).
+  const auto world = test::make_room();
+  const ProbabilityGrid grid = map_from(world, {{0.0, 0.0, 0.0}, {-4.0, 0.0, 0.3}});
+  const FastMatcher matcher(grid, 5);
+  std::mt19937 rng(11);
+  const Rigid2 truth{0.12, -0.31, 0.09};
+  const PointCloud points = adaptive_voxel_filter(test::points_of(test::make_scan(world, truth, 0, {}, rng)), 200, 0.5f);
+  const Rigid2 prediction{0.1, 0.1, 0.0};  // 0.4 m and 5 degrees off: outside a narrow window
+  FastMatchOptions fo;
+  fo.linear_window_m = 0.8;
+  fo.angular_window_rad = 0.2;
+  fo.min_angular_step_rad = 0.0044;
+  fo.translation_cost = 1.0;
+  fo.rotation_cost = 1.0;
+  fo.min_score = kMinProbability;
+  const MatchResult m = matcher.match(prediction, points, fo);
+  ASSERT_TRUE(m.ok);
+  EXPECT_NEAR(m.pose.x, truth.x, 0.06);
+  EXPECT_NEAR(m.pose.y, truth.y, 0.06);
+  EXPECT_NEAR(m.pose.theta, truth.theta, 0.01);
+  CorrelativeOptions co;
+  co.linear_window_m = fo.linear_window_m;
+  co.angular_window_rad = fo.angular_window_rad;
+  co.min_angular_step_rad = fo.min_angular_step_rad;
+  co.translation_cost = fo.translation_cost;
+  co.rotation_cost = fo.rotation_cost;
+  const MatchResult exhaustive = correlative_match(grid, prediction, points, co);
+  EXPECT_NEAR(exhaustive.pose.x, m.pose.x, 1e-6);
+  EXPECT_NEAR(exhaustive.pose.y, m.pose.y, 1e-6);
+  EXPECT_NEAR(exhaustive.pose.theta, m.pose.theta, 1e-6);
+}
+
 }  // namespace
 }  // namespace flydar::slam

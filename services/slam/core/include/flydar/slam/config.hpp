@@ -31,16 +31,28 @@ struct SlamConfig {
   double motion_max_angle_rad = 0.0174533;  // or this much rotation
   // The local search window grows with the time since the previous scan:
   //   window = min(base + rate * dt, max), for translation and rotation.
-  bool constant_velocity = false;      // predict with the recent velocity (else: the last pose)
-  double correlative_linear_window_m = 0.1;
-  double correlative_linear_rate_m_s = 0.5;
-  double correlative_linear_window_max_m = 0.3;
-  double correlative_angular_window_rad = 0.1;         // 5.7 deg
+  // Without odometry the prediction is the last pose plus the mean motion per scan over the last
+  // `velocity_scans` scans (0: the last pose), unless the data has a gap over `velocity_max_gap_s`
+  // (per scan, not per second: Intel stamps come in bursts; its scans do not).
+  int velocity_scans = 3;
+  double velocity_max_gap_s = 1.0;
+  // Branch and bound, so wide windows are cheap: they absorb scans logged out of order (Intel) and
+  // large motions between scans (MIT CSAIL, Freiburg hospital).
+  double correlative_linear_window_m = 0.5;
+  double correlative_linear_rate_m_s = 1.0;
+  double correlative_linear_window_max_m = 2.0;
+  double correlative_angular_window_rad = 0.35;        // 20 deg
   double correlative_angular_rate_rad_s = 0.8;
-  double correlative_angular_window_max_rad = 0.35;     // 20 deg
+  double correlative_angular_window_max_rad = 0.7;     // 40 deg
   double correlative_min_angular_step_rad = 0.0044;  // 0.25 deg: the refinement does the rest
-  double correlative_translation_cost = 0.5;  // score *= exp(-(cost_t * |dt| + cost_r * |dtheta|)^2)
-  double correlative_rotation_cost = 0.5;
+  double correlative_translation_cost = 1.0;  // score *= exp(-(cost_t * |dt| + cost_r * |dtheta|)^2)
+  double correlative_rotation_cost = 1.0;
+  int local_branch_depth = 5;          // branch-and-bound grids of the local search
+  int local_matcher_rebuild_nodes = 4;  // rebuilt after this many insertions into the target
+  // The local search scores max(p - floor, 0) per point (0.1 = kMinProbability: the mean probability,
+  // as loop closure; 0.5: occupied evidence only, which fixed the start of Freiburg hospital but
+  // lost MIT CSAIL).
+  double local_score_floor = 0.1;
   double refine_occupied_weight = 1.0;
   double refine_translation_weight = 1.0;   // pull towards the predicted translation
   double refine_rotation_weight = 1.0;      // pull towards the correlative angle

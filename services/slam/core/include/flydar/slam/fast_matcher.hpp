@@ -1,5 +1,5 @@
 #pragma once
-// Branch-and-bound correlative scan matching for loop closure (Hess et al., "Real-Time Loop Closure
+// Branch-and-bound correlative scan matching, for loop closure and local matching (Hess et al., "Real-Time Loop Closure
 // in 2D LIDAR SLAM", ICRA 2016, section V.C, algorithms 2 and 3). A stack of precomputed grids
 // holds, at height h, the maximum probability over each 2^h x 2^h block of cells; a candidate that
 // covers 2^h x 2^h translations is bounded from above by its score on the height-h grid. Candidates
@@ -19,11 +19,20 @@ struct FastMatchOptions {
   double angular_window_rad = 0.52;  // +- around the initial guess
   double min_score = 0.55;           // best leaf must score above this
   double min_angular_step_rad = 0.0;
+  // Prior on the offset from `initial`: score *= exp(-(translation_cost * |dt| + rotation_cost * |dtheta|)^2)
+  // (0: none). The bound of a block uses its offset nearest to `initial`, so pruning stays exact.
+  double translation_cost = 0.0;  // per m
+  double rotation_cost = 0.0;     // per rad
 };
 
 class FastMatcher {
  public:
-  FastMatcher(const ProbabilityGrid& grid, int depth);
+  // A point scores max(p - floor, 0) / (kMaxProbability - floor) for the probability p of its cell
+  // (never-observed cells: kMinProbability). floor = kMinProbability (loop closure) is the mean
+  // probability. floor = 0.5 (local matching) counts occupied evidence only: free and unknown cells
+  // score alike, so a match is not dragged back into the space the submap has already observed,
+  // which happens when hits (0.55) and misses (0.49) of a young submap are still barely apart.
+  FastMatcher(const ProbabilityGrid& grid, int depth, float floor = kMinProbability);
 
   // Best pose T_grid_sensor within the window around `initial`, if any scores above min_score.
   MatchResult match(const Rigid2& initial, const PointCloud& points, const FastMatchOptions& options) const;
@@ -47,13 +56,13 @@ class FastMatcher {
   struct Candidate {
     int angle = 0;  // index into the rotated scans
     int dx = 0, dy = 0;
-    float score = 0;
+    float score = 0;  // upper bound of the weighted score (exact at height 0)
   };
-  MatchResult search(const Rigid2& initial, const PointCloud& points, double linear_window_m,
-                     double angular_window_rad, double min_score, double min_step) const;
+  MatchResult search(const Rigid2& initial, const PointCloud& points, const FastMatchOptions& options) const;
   float score(const Level& level, const std::vector<Eigen::Array2i>& scan, int dx, int dy) const;
 
   double resolution_;
+  float floor_;
   Eigen::Vector2d origin_;
   int width_, height_;
   std::vector<Level> levels_;  // levels_[h]: blocks of 2^h cells

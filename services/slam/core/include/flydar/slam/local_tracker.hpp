@@ -1,7 +1,8 @@
 #pragma once
 // Local SLAM (Hess et al., ICRA 2016, sections IV-V): predicts the pose of each scan (odometry if
-// given, else constant velocity), matches the scan against the older active submap (correlative
-// search, then continuous refinement), and, when the motion filter lets it through, inserts it into
+// given, else constant velocity per scan), matches the scan against the older active submap
+// (branch-and-bound correlative search in a window around the prediction with a prior on the offset,
+// then continuous refinement), and, when the motion filter lets it through, inserts it into
 // the active submaps and hands it on as a node of the pose graph. Poses are in the local frame,
 // which drifts; the pose graph corrects it.
 #include <deque>
@@ -40,6 +41,7 @@ class LocalTracker {
  private:
   Rigid2 predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const;
   bool motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const;
+  const FastMatcher& target_matcher(const Submap& target);
 
   SlamConfig config_;
   ActiveSubmaps submaps_;
@@ -47,10 +49,13 @@ class LocalTracker {
   std::int64_t last_stamp_ns_ = 0;
   Rigid2 last_pose_;
   std::optional<Rigid2> last_odometry_;
-  std::deque<std::pair<std::int64_t, Rigid2>> history_;  // recent poses (for constant velocity)
+  std::deque<std::pair<std::int64_t, Rigid2>> history_;  // last velocity_scans + 1 poses
   bool have_node_ = false;
   std::int64_t node_stamp_ns_ = 0;
   Rigid2 node_pose_;
+  std::unique_ptr<FastMatcher> matcher_;  // branch-and-bound grids of the matching target
+  const Submap* matcher_target_ = nullptr;
+  int matcher_scans_ = 0;
 };
 
 }  // namespace flydar::slam
