@@ -12,12 +12,4 @@ flydar_add_gtest(mcap
   DEPS flydar_mcap)
 
 flydar_add_bench(mcap SOURCES src/mcap_bench.cpp DEPS flydar_mcap)
-
-# libFuzzer target (clang): build/bin/fuzz-mcap-reader [corpus dir]
-if(FLYDAR_FUZZ)
-  add_executable(fuzz-mcap-reader src/reader_fuzz.cpp)
-  target_compile_definitions(fuzz-mcap-reader PRIVATE FLYDAR_FUZZ_MAIN)
-  target_compile_options(fuzz-mcap-reader PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(fuzz-mcap-reader PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz-mcap-reader PRIVATE flydar_mcap)
-endif()
+# Its libFuzzer target lives with the others: tests/fuzz (fuzz-mcap-reader).
