@@ -12,6 +12,13 @@ TickDriver::TickDriver(Estimator& estimator, double tick_hz, double max_catch_up
 void TickDriver::add(const ImuInput& sample, const Sink& sink) {
   const bool accepted = estimator_.add(sample);
   if (!accepted) return;
+  // Time went back by more than a tick and the estimator accepted it: it restarted on a clock
+  // reset (an upstream process restarted with another host-clock offset). Restart the grid too,
+  // or no tick would come until the new clock caught up with the old grid.
+  if (started_ && sample.t_ns < next_ns_ - period_ns_) {
+    started_ = false;
+    ++regrids_;
+  }
   if (!started_) {
     started_ = true;
     // First tick: the first grid point at or after the first sample.

@@ -74,3 +74,20 @@ TEST(TickDriver, RejectedSamplesProduceNoTicks) {
   EXPECT_EQ(n, after_first);
   EXPECT_EQ(p.rejections().at("out_of_order"), 1u);
 }
+
+TEST(TickDriver, RestartsItsGridWhenTheClockGoesBack) {
+  // The estimator accepts a sample far back in time (its time reset, e.g. an upstream restart
+  // with another host-clock offset): the ticks must follow the new clock at once.
+  Probe p;
+  TickDriver d(p, 200.0);
+  std::vector<RateOutput> out;
+  auto sink = [&](const RateOutput& o) { out.push_back(o); };
+  ImuInput s;
+  for (s.t_ns = 10'000'000'000; s.t_ns < 11'000'000'000; s.t_ns += 4'000'000) d.add(s, sink);
+  const std::size_t before = out.size();
+  for (s.t_ns = 5'000'000'000; s.t_ns < 5'100'000'000; s.t_ns += 4'000'000) d.add(s, sink);
+  EXPECT_EQ(d.regrids(), 1u);
+  ASSERT_GT(out.size(), before + 15);
+  EXPECT_GE(out[before].t_ns, 5'000'000'000);
+  EXPECT_LT(out[before].t_ns, 5'010'000'000);
+}

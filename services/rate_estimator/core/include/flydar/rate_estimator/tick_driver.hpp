@@ -28,6 +28,8 @@ class TickDriver {
   std::int64_t period_ns() const { return period_ns_; }
   std::uint64_t ticks() const { return ticks_; }
   std::uint64_t ticks_skipped() const { return skipped_; }
+  // Times the grid restarted because accepted samples went back in time (an estimator time reset).
+  std::uint64_t regrids() const { return regrids_; }
   std::int64_t next_tick_ns() const { return next_ns_; }
 
  private:
@@ -38,6 +40,7 @@ class TickDriver {
   std::int64_t next_ns_ = 0;
   std::uint64_t ticks_ = 0;
   std::uint64_t skipped_ = 0;
+  std::uint64_t regrids_ = 0;
 };
 
 }  // namespace flydar::rate
