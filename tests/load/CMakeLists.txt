@@ -1,0 +1,16 @@
+# Load: bench-soak (the onboard set at 1 kHz IMU and 16,000 laser samples/s; 10 min by default,
+# not run by CTest in full) and its 20 s version in CTest (load-soak-short, integration).
+if(NOT FLYDAR_BUILD_BENCH)
+  return()
+endif()
+flydar_add_bench(soak SOURCES src/soak_main.cpp src/proc_stats.cpp DEPS flydar_fault_live CLI11::CLI11)
+foreach(e flydar-launch flydar-sim flydar-imu-gateway flydar-laser-gateway flydar-rate-estimator flydar-scan-assembler)
+  if(TARGET ${e})
+    add_dependencies(bench-soak ${e})
+  endif()
+endforeach()
+if(FLYDAR_BUILD_TESTS)
+  add_test(NAME load-soak-short COMMAND bench-soak --duration-s 20 --warmup-s 5 --quiet
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(load-soak-short PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)
+endif()
