@@ -149,19 +149,25 @@ struct TopicMonitor::Impl {
   }
 };
 
-TopicMonitor::TopicMonitor(int domain) : impl_(std::make_unique<Impl>()) {
+TopicMonitor::TopicMonitor(int domain, bool streams) : impl_(std::make_unique<Impl>()) {
   flydar::dds::ParticipantOptions po;
   po.name = "fault-monitor";
   po.domain = domain;
   impl_->participant = std::make_unique<flydar::dds::Participant>(po);
   Impl* d = impl_.get();
   using Info = eprosima::fastdds::dds::SampleInfo;
-  d->imu = std::make_unique<flydar::dds::Reader<msg::ImuSample>>(
-      *d->participant, topics::kImu, [d](const msg::ImuSample& m, const Info&) { d->note("flydar/imu", m.seq()); });
-  d->rate = std::make_unique<flydar::dds::Reader<msg::RateEstimate>>(
-      *d->participant, topics::kRate, [d](const msg::RateEstimate& m, const Info&) { d->note("flydar/rate", m.seq(), m.state() == msg::ESTIMATOR_TRACKING); });
-  d->laser = std::make_unique<flydar::dds::Reader<msg::RangeBatch>>(
-      *d->participant, topics::kLaser, [d](const msg::RangeBatch& m, const Info&) { d->note("flydar/laser", m.seq(), true, m.ranges_m().size()); });
+  if (streams) {
+    d->imu = std::make_unique<flydar::dds::Reader<msg::ImuSample>>(
+        *d->participant, topics::kImu, [d](const msg::ImuSample& m, const Info&) { d->note("flydar/imu", m.seq()); });
+    d->rate = std::make_unique<flydar::dds::Reader<msg::RateEstimate>>(
+        *d->participant, topics::kRate, [d](const msg::RateEstimate& m, const Info&) {
+          d->note("flydar/rate", m.seq(), m.state() == msg::ESTIMATOR_TRACKING);
+        });
+    d->laser = std::make_unique<flydar::dds::Reader<msg::RangeBatch>>(
+        *d->participant, topics::kLaser, [d](const msg::RangeBatch& m, const Info&) {
+          d->note("flydar/laser", m.seq(), true, m.ranges_m().size());
+        });
+  }
   d->scan = std::make_unique<flydar::dds::Reader<msg::PlanarScan>>(
       *d->participant, topics::kScan, [d](const msg::PlanarScan& m, const Info&) { d->note("flydar/scan", m.seq()); });
   d->health_reader = std::make_unique<flydar::dds::Reader<msg::Health>>(
@@ -175,6 +181,7 @@ TopicMonitor::TopicMonitor(int domain) : impl_(std::make_unique<Impl>()) {
         h.cpu_percent = m.cpu_percent();
         h.rss_mb = m.rss_mb();
         h.pid = m.pid();
+        for (const auto& c : m.dropped_by_reason()) h.dropped_by_reason[c.name().c_str()] = c.value();
       });
 }
 

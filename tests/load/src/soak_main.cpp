@@ -35,6 +35,7 @@ struct Options {
   double max_rss_mb = 64.0;
   double max_cpu_percent = 10.0;
   bool quiet = false;
+  bool deployed_load = false;
 };
 
 int run(const Options& o) {
@@ -45,11 +46,12 @@ int run(const Options& o) {
   so.imu_rate_hz = o.imu_hz;
   so.hover_s = o.warmup_s + o.duration_s + 3.0;
   so.restart = "never";  // a crash must show, not be papered over
-  fault::TopicMonitor monitor(domain);
+  fault::TopicMonitor monitor(domain, !o.deployed_load);
   fault::LiveSet set(so);
   std::fprintf(stderr, "soak: set in %s (DDS domain %d), warm-up %.0f s, then %.0f s\n", so.dir.c_str(), domain,
                o.warmup_s, o.duration_s);
-  if (!monitor.wait_for_message_after("flydar/rate", 0, 40s)) {
+  // Running: rate tracking (flydar/scan needs it, so that is the check with --deployed-load).
+  if (!monitor.wait_for_message_after(o.deployed_load ? "flydar/scan" : "flydar/rate", 0, 40s)) {
     std::fprintf(stderr, "soak: the rate estimator never tracked; launcher output:\n%s\n",
                  set.launcher().stdout_text().c_str());
     return 1;
@@ -110,6 +112,14 @@ int run(const Options& o) {
                 last[s].peak_rss_mb, last[s].rss_mb, cpu, static_cast<std::uintmax_t>(dropped),
                 svc_ok ? "" : "   <-- FAIL");
   }
+  for (const auto& s : services) {
+    if (!health1.count(s)) continue;
+    for (const auto& [reason, n] : health1.at(s).dropped_by_reason) {
+      std::uint64_t before = 0;
+      if (health0.count(s) && health0.at(s).dropped_by_reason.count(reason)) before = health0.at(s).dropped_by_reason.at(reason);
+      if (n > before) std::printf("  %s dropped %ju: %s\n", s.c_str(), static_cast<std::uintmax_t>(n - before), reason.c_str());
+    }
+  }
   const bool cpu_ok = cpu_total < o.max_cpu_percent;
   ok = ok && cpu_ok;
   std::printf("%-15s %7s %14s %12s %10s %8.2f %9s%s\n\n", "onboard total", "", "", "", "", cpu_total, "",
@@ -118,6 +128,10 @@ int run(const Options& o) {
   std::printf("%-13s %10s %12s %9s %9s\n", "topic", "messages", "samples/s", "seq_gaps", "restarts");
   for (const char* t : topics) {
     const auto a = t0[t], b = monitor.stats(t);
+    if (o.deployed_load && std::string(t) != "flydar/scan") {
+      std::printf("%-13s %10s %12s %9s %9s   (not subscribed: --deployed-load)\n", t, "-", "-", "-", "-");
+      continue;
+    }
     const std::uint64_t gaps = b.seq_gaps - a.seq_gaps, restarts = b.seq_restarts - a.seq_restarts;
     const bool t_ok = gaps == 0 && restarts == 0 && b.messages > a.messages;
     ok = ok && t_ok;
@@ -143,6 +157,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-cpu-percent", o.max_cpu_percent, "CPU limit of the onboard set, % of one core")
       ->capture_default_str();
   app.add_flag("--quiet", o.quiet, "no progress output");
+  app.add_flag("--deployed-load", o.deployed_load,
+               "subscribe only to flydar/scan and flydar/health, so the publishers carry their deployed load "
+               "(sequence gaps then checked on flydar/scan only)");
   if (auto rc = flydar::cli::parse(app, argc, argv)) return *rc;
   return flydar::cli::guarded_main("bench-soak", [&] { return flydar::load::run(o); });
 }

@@ -66,8 +66,9 @@ struct TopicStats {
 class TopicMonitor {
  public:
   // Subscribes (reliable, as the services publish) to flydar/imu, flydar/rate, flydar/laser,
-  // flydar/scan and flydar/health on `domain`.
-  explicit TopicMonitor(int domain);
+  // flydar/scan and flydar/health on `domain`. Without `streams`, only to flydar/scan and
+  // flydar/health: the publishers then carry their deployed load (one consumer per stream).
+  explicit TopicMonitor(int domain, bool streams = true);
   ~TopicMonitor();
   TopicStats stats(const std::string& topic) const;
   // Waits until `topic` gets a useful message (flydar/rate: state tracking; others: any) that
@@ -79,6 +80,7 @@ class TopicMonitor {
     std::uint64_t samples_in = 0, samples_out = 0, rejected = 0, dropped = 0;
     double cpu_percent = 0.0, rss_mb = 0.0;
     std::uint32_t pid = 0;
+    std::map<std::string, std::uint64_t> dropped_by_reason;
   };
   std::map<std::string, HealthView> health() const;
 
