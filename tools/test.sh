@@ -2,17 +2,101 @@
 # Runs every Flydar test on this machine: installs the missing Debian packages, builds with
 # warnings as errors, prepares the host (loopback multicast for DDS discovery, stale Fast DDS
 # shared-memory files) and runs CTest. Extra arguments go to ctest (e.g. -L unit, -R Slam).
+#
+# Stages (FLYDAR_TEST_STAGES, comma-separated; default "main,sanitize,fuzz", what CI runs):
+#   main      the -Werror build of everything (build/) and the whole CTest suite
+#   sanitize  an ASan + UBSan build (build-asan/) of the cores and gateways: their unit and
+#             integration test binaries (FLYDAR_SANITIZE_TESTS), with the executables they start
+#   fuzz      tools/fuzz.sh: every libFuzzer target for FLYDAR_FUZZ_SECONDS (default 20) each
+#   tsan      (not in the default) a ThreadSanitizer build (build-tsan/) of the multi-threaded
+#             services' tests (FLYDAR_TSAN_TESTS)
+# A failing stage fails the run; the later stages still run and a summary lists them all.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir="${FLYDAR_BUILD_DIR:-$here/build}"
+stages="${FLYDAR_TEST_STAGES:-main,sanitize,fuzz}"
+jobs="$(nproc)"
+[ "$jobs" -gt 2 ] || jobs=2
 
-"$here/tools/setup.sh" --ci --build-dir "$build_dir"
+# The sanitizer stage: the cores' and gateways' unit tests and the integration tests of the chains
+# they form (rate: MAVLink -> gateway -> estimator; laser: RPLIDAR -> gateway -> assembler).
+sanitize_tests_default="test-common test-mcap test-fuzz-corpus test-imu_gateway_core test-laser_gateway_core
+  test-rate_estimator_core test-scan_assembler_core test-slam-carmen test-launch_core test-record
+  test-imu_gateway_node test-laser_gateway_node test-rate_estimator_node test-scan_assembler_node
+  test-rate_chain test-laser_e2e"
+tsan_tests_default="test-dds test-launch_supervisor test-laser_gateway_node test-imu_gateway_node test-rate_estimator_node"
 
-# Host preparation (root only; tests that need more say so and are skipped otherwise).
-if [ "$(id -u)" -eq 0 ]; then
-  ip link set lo multicast on 2>/dev/null || true   # DDS discovery on loopback matches quickly
-fi
-fastdds shm clean >/dev/null 2>&1 || true           # killed processes leave /dev/shm/fastrtps_*
+prepare_host() {
+  if [ "$(id -u)" -eq 0 ]; then
+    ip link set lo multicast on 2>/dev/null || true   # DDS discovery on loopback matches quickly
+  fi
+  fastdds shm clean >/dev/null 2>&1 || true           # killed processes leave /dev/shm/fastrtps_*
+}
 
-cd "$build_dir"
-ctest --output-on-failure -j "$(nproc)" --timeout 600 "$@"
+# run_binaries DIR TESTS...: each test binary in DIR/bin, from DIR, with a 10 min limit each.
+run_binaries() {
+  local dir=$1; shift
+  local failed=0 t start
+  for t in "$@"; do
+    start=$(date +%s)
+    if (cd "$dir" && timeout 600 "bin/$t" --gtest_brief=1 >"$dir/$t.log" 2>&1); then
+      echo "  ok    $t ($(( $(date +%s) - start )) s)"
+    else
+      echo "  FAIL  $t ($(( $(date +%s) - start )) s): see $dir/$t.log"; tail -20 "$dir/$t.log" | sed 's/^/        /'
+      failed=1
+    fi
+  done
+  return $failed
+}
+
+# sanitized_build DIR SANITIZERS TESTS...: configure, build the tests (and, through their
+# dependencies, the executables they start), run them.
+sanitized_build() {
+  local dir=$1 sanitizers=$2; shift 2
+  cmake -S "$here" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLYDAR_WERROR=ON \
+    -DFLYDAR_SANITIZE="$sanitizers" -DCMAKE_CXX_FLAGS="-fno-sanitize-recover=all" >/dev/null
+  ninja -C "$dir" -j "$jobs" "$@"
+  prepare_host
+  run_binaries "$dir" "$@"
+}
+
+stage_main() {
+  "$here/tools/setup.sh" --ci --build-dir "$build_dir"
+  prepare_host
+  (cd "$build_dir" && ctest --output-on-failure -j "$(nproc)" --timeout 600 "$@")
+}
+stage_sanitize() {
+  "$here/tools/setup.sh" --no-build >/dev/null
+  # Leak checks on: the suppressions cover allocations Fast DDS keeps until exit.
+  ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:${ASAN_OPTIONS:-}" \
+  LSAN_OPTIONS="suppressions=$here/tools/sanitizer/lsan.supp:print_suppressions=0" \
+  UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+    sanitized_build "${FLYDAR_ASAN_BUILD_DIR:-$here/build-asan}" address,undefined \
+      ${FLYDAR_SANITIZE_TESTS:-$sanitize_tests_default}
+}
+stage_tsan() {
+  "$here/tools/setup.sh" --no-build >/dev/null
+  TSAN_OPTIONS="halt_on_error=1:suppressions=$here/tools/sanitizer/tsan.supp" \
+    sanitized_build "${FLYDAR_TSAN_BUILD_DIR:-$here/build-tsan}" thread ${FLYDAR_TSAN_TESTS:-$tsan_tests_default}
+}
+stage_fuzz() {
+  "$here/tools/setup.sh" --no-build >/dev/null
+  "$here/tools/fuzz.sh" --seconds "${FLYDAR_FUZZ_SECONDS:-20}" --jobs "$jobs"
+}
+
+summary=()
+status=0
+IFS=',' read -r -a stage_list <<<"$stages"
+for s in "${stage_list[@]}"; do
+  case "$s" in
+    main|sanitize|tsan|fuzz) ;;
+    *) echo "test.sh: unknown stage '$s' (main, sanitize, tsan, fuzz)" >&2; exit 2 ;;
+  esac
+  echo "==== stage $s ===="
+  start=$(date +%s)
+  if "stage_$s" "$@"; then r=ok; else r=FAILED; status=1; fi
+  summary+=("$(printf '%-9s %-6s %5d s' "$s" "$r" $(( $(date +%s) - start )))")
+done
+echo "==== summary ===="
+printf '%s\n' "${summary[@]}"
+exit $status
