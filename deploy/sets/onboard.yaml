@@ -2,11 +2,15 @@
 #   flydar-launch deploy/sets/onboard.yaml [--log-dir /var/log/flydar]
 # Change devices and the DDS profile with environment variables (or edit vars below):
 #   FLYDAR_IMU_DEVICE=udp://:14540 FLYDAR_ONBOARD_SLAM=true flydar-launch deploy/sets/onboard.yaml
-#   FLYDAR_DDS_TEMPLATE=deploy/dds/secure.xml FLYDAR_SECURITY_DIR=/etc/flydar/security ...
+#   FLYDAR_SECURITY_DIR=/srv/flydar/security ...   (DDS Security is the default; see vars)
 # Command lines follow DESIGN.md ("Command line"); each node documents its flags (--help).
 name: onboard
 vars:
-  FLYDAR_DDS_TEMPLATE: "${SET_DIR}/../dds/lan.xml"
+  # DDS Security by default (deploy/dds/secure.xml): every service authenticates with its own
+  # certificate from FLYDAR_SECURITY_DIR (deploy/security/make-security.sh; identities imu-gateway, rate-estimator, laser-gateway, scan-assembler (+ slam)).
+  # Without security (a trusted LAN, no certificates yet): FLYDAR_DDS_TEMPLATE=<path>/deploy/dds/lan.xml
+  FLYDAR_DDS_TEMPLATE: "${SET_DIR}/../dds/secure.xml"
+  FLYDAR_SECURITY_DIR: /etc/flydar/security
   FLYDAR_IMU_DEVICE: "serial:///dev/ttyACM0:921600"
   FLYDAR_LASER_DEVICE: "serial:///dev/ttyUSB0:256000"
   FLYDAR_RATE_METHOD: own
