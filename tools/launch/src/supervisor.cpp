@@ -83,6 +83,19 @@ void render_template(const std::string& template_path, const Lookup& lookup, con
   } catch (const ExpandError& e) {
     throw ExpandError(template_path + ": " + e.what());
   }
+  // Files a profile points at (DDS Security certificates, keys, signed documents) must exist:
+  // otherwise every service would fail later with Fast DDS's bare "cannot create participant".
+  for (std::size_t at = text.find("<value>file://"); at != std::string::npos; at = text.find("<value>file://", at + 1)) {
+    const std::size_t start = at + 14, end = text.find("</value>", start);
+    if (end == std::string::npos) break;
+    const std::string file = text.substr(start, end - start);
+    if (!fs::exists(file)) {
+      throw std::runtime_error(template_path + " refers to " + file +
+                               ", which does not exist (DDS Security material: make it with "
+                               "deploy/security/make-security.sh DIR and set FLYDAR_SECURITY_DIR=DIR, or use "
+                               "deploy/dds/lan.xml for no security)");
+    }
+  }
   std::error_code ec;
   if (fs::path(out_path).has_parent_path()) fs::create_directories(fs::path(out_path).parent_path(), ec);
   std::ofstream out(out_path, std::ios::trunc);

@@ -228,6 +228,21 @@ TEST_F(SupervisorTest, MissingExecutableOrBadTemplateFailsBeforeStartingAnything
   EXPECT_EQ(terminal_.str().find("started"), std::string::npos);
 }
 
+TEST_F(SupervisorTest, AProfileNamingMissingSecurityFilesFailsBeforeStartingAnything) {
+  {
+    std::ofstream t(dir_ / "secure.xml");
+    t << "<value>file://${SEC:-" << (dir_ / "nothing-here").string() << "}/ca/identity_ca.pem</value>\n";
+  }
+  try {
+    run("name: t\ndds: {profile_template: secure.xml}\nservices:\n  a: {executable: /bin/true}\n");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("nothing-here/ca/identity_ca.pem"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("make-security.sh"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(terminal_.str().find("started"), std::string::npos);
+}
+
 TEST(ResolveExecutable, LooksNextToTheLauncherThenInPath) {
   EXPECT_EQ(resolve_executable("/bin/sh", ""), "/bin/sh");
   EXPECT_FALSE(resolve_executable("sh", "").empty());
