@@ -7,7 +7,7 @@
   Make the material first (never committed; keys stay on the hosts that use them):
     deploy/security/make-security.sh /etc/flydar/security
   Then render this file once per service; ${...} fields come from the environment:
-    FLYDAR_SECURITY_DIR   the make-security.sh output folder
+    FLYDAR_SECURITY_DIR   the make-security.sh output folder (default /etc/flydar/security)
     FLYDAR_SERVICE        the identity to use: a name from deploy/security/grants.txt
   The launcher does it per service when a set says `dds: profile_template: secure.xml` (it sets
   FLYDAR_SERVICE to the service's `identity`, default its name). By hand:
@@ -54,15 +54,15 @@
             </property>
             <property>
               <name>dds.sec.auth.builtin.PKI-DH.identity_ca</name>
-              <value>file://${FLYDAR_SECURITY_DIR}/ca/identity_ca.pem</value>
+              <value>file://${FLYDAR_SECURITY_DIR:-/etc/flydar/security}/ca/identity_ca.pem</value>
             </property>
             <property>
               <name>dds.sec.auth.builtin.PKI-DH.identity_certificate</name>
-              <value>file://${FLYDAR_SECURITY_DIR}/identities/${FLYDAR_SERVICE}/cert.pem</value>
+              <value>file://${FLYDAR_SECURITY_DIR:-/etc/flydar/security}/identities/${FLYDAR_SERVICE}/cert.pem</value>
             </property>
             <property>
               <name>dds.sec.auth.builtin.PKI-DH.private_key</name>
-              <value>file://${FLYDAR_SECURITY_DIR}/identities/${FLYDAR_SERVICE}/key.pem</value>
+              <value>file://${FLYDAR_SECURITY_DIR:-/etc/flydar/security}/identities/${FLYDAR_SERVICE}/key.pem</value>
             </property>
             <!-- Access control: signed governance and permissions -->
             <property>
@@ -71,15 +71,15 @@
             </property>
             <property>
               <name>dds.sec.access.builtin.Access-Permissions.permissions_ca</name>
-              <value>file://${FLYDAR_SECURITY_DIR}/ca/permissions_ca.pem</value>
+              <value>file://${FLYDAR_SECURITY_DIR:-/etc/flydar/security}/ca/permissions_ca.pem</value>
             </property>
             <property>
               <name>dds.sec.access.builtin.Access-Permissions.governance</name>
-              <value>file://${FLYDAR_SECURITY_DIR}/governance.p7s</value>
+              <value>file://${FLYDAR_SECURITY_DIR:-/etc/flydar/security}/governance.p7s</value>
             </property>
             <property>
               <name>dds.sec.access.builtin.Access-Permissions.permissions</name>
-              <value>file://${FLYDAR_SECURITY_DIR}/identities/${FLYDAR_SERVICE}/permissions.p7s</value>
+              <value>file://${FLYDAR_SECURITY_DIR:-/etc/flydar/security}/identities/${FLYDAR_SERVICE}/permissions.p7s</value>
             </property>
             <!-- Cryptography: AES-GCM-GMAC -->
             <property>

@@ -8,10 +8,9 @@
 name: ground
 vars:
   # DDS Security by default (deploy/dds/secure.xml): every service authenticates with its own
-  # certificate from FLYDAR_SECURITY_DIR (deploy/security/make-security.sh; identities slam, ground, recorder).
+  # certificate from FLYDAR_SECURITY_DIR (default /etc/flydar/security; deploy/security/make-security.sh; identities slam, ground, recorder).
   # Without security (a trusted LAN, no certificates yet): FLYDAR_DDS_TEMPLATE=<path>/deploy/dds/lan.xml
   FLYDAR_DDS_TEMPLATE: "${SET_DIR}/../dds/secure.xml"
-  FLYDAR_SECURITY_DIR: /etc/flydar/security
   FLYDAR_GROUND_SLAM: "true"
   FLYDAR_DISCOVERY_SERVER: "false"
   FLYDAR_DISCOVERY_PORT: "11811"

@@ -7,10 +7,9 @@
 name: onboard
 vars:
   # DDS Security by default (deploy/dds/secure.xml): every service authenticates with its own
-  # certificate from FLYDAR_SECURITY_DIR (deploy/security/make-security.sh; identities imu-gateway, rate-estimator, laser-gateway, scan-assembler (+ slam)).
+  # certificate from FLYDAR_SECURITY_DIR (default /etc/flydar/security; deploy/security/make-security.sh; identities imu-gateway, rate-estimator, laser-gateway, scan-assembler (+ slam)).
   # Without security (a trusted LAN, no certificates yet): FLYDAR_DDS_TEMPLATE=<path>/deploy/dds/lan.xml
   FLYDAR_DDS_TEMPLATE: "${SET_DIR}/../dds/secure.xml"
-  FLYDAR_SECURITY_DIR: /etc/flydar/security
   FLYDAR_IMU_DEVICE: "serial:///dev/ttyACM0:921600"
   FLYDAR_LASER_DEVICE: "serial:///dev/ttyUSB0:256000"
   FLYDAR_RATE_METHOD: own
