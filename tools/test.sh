@@ -5,8 +5,8 @@
 #
 # Stages (FLYDAR_TEST_STAGES, comma-separated; default "main,sanitize,fuzz", what CI runs):
 #   main      the -Werror build of everything (build/) and the whole CTest suite
-#   sanitize  an ASan + UBSan build (build-asan/) of the cores and gateways: their unit and
-#             integration test binaries (FLYDAR_SANITIZE_TESTS), with the executables they start
+#   sanitize  an ASan + UBSan build (build-asan/) of the parsers', cores' and onboard nodes' test
+#             binaries (FLYDAR_SANITIZE_TESTS; list below), run one after the other
 #   fuzz      tools/fuzz.sh: every libFuzzer target for FLYDAR_FUZZ_SECONDS (default 20) each
 #   tsan      (not in the default) a ThreadSanitizer build (build-tsan/) of the multi-threaded
 #             services' tests (FLYDAR_TSAN_TESTS)
@@ -18,12 +18,15 @@ stages="${FLYDAR_TEST_STAGES:-main,sanitize,fuzz}"
 jobs="$(nproc)"
 [ "$jobs" -gt 2 ] || jobs=2
 
-# The sanitizer stage: the cores' and gateways' unit tests and the integration tests of the chains
-# they form (rate: MAVLink -> gateway -> estimator; laser: RPLIDAR -> gateway -> assembler).
+# The sanitizer stage: the unit tests of every parser and core (MAVLink, RPLIDAR, CARMEN, MCAP,
+# config, clock mapper, rate estimator, scan assembler, launcher, fuzz corpora, clock jumps) and the
+# node tests of the four onboard services (their DDS conversion and device links). Not in it: SLAM
+# core and the multi-process integration chains (rate_chain, laser_e2e need the simulator, which
+# doubles the build); add them with FLYDAR_SANITIZE_TESTS="... test-rate_chain test-laser_e2e".
 sanitize_tests_default="test-common test-mcap test-fuzz-corpus test-imu_gateway_core test-laser_gateway_core
-  test-rate_estimator_core test-scan_assembler_core test-slam-carmen test-launch_core test-record
-  test-imu_gateway_node test-laser_gateway_node test-rate_estimator_node test-scan_assembler_node
-  test-rate_chain test-laser_e2e"
+  test-rate_estimator_core test-scan_assembler_core test-slam-carmen test-launch_core test-fault-clock
+  test-security-tree test-imu_gateway_node test-laser_gateway_node test-rate_estimator_node
+  test-scan_assembler_node"
 tsan_tests_default="test-dds test-launch_supervisor test-laser_gateway_node test-imu_gateway_node test-rate_estimator_node"
 
 prepare_host() {
