@@ -58,9 +58,11 @@ LiveSet::LiveSet(const SetOptions& o) {
   set += service_block("imu-gateway", "flydar-imu-gateway", "--device, \"udp://127.0.0.1:" + port + "\"", policy);
   set += service_block("rate-estimator", "flydar-rate-estimator", "", policy);
   set += service_block("scan-assembler", "flydar-scan-assembler", "", policy);
+  std::string sim_extra;
+  for (const auto& a : o.sim_args) sim_extra += ", \"" + a + "\"";
   set += service_block("sim", "flydar-sim",
                        "--config, \"" + o.dir + "/sim.yaml\", --mavlink, \"udpout://127.0.0.1:" + port +
-                           "\", --laser, pty, --laser-link, \"" + laser_link + "\"",
+                           "\", --laser, pty, --laser-link, \"" + laser_link + "\"" + sim_extra,
                        std::string("    after: [imu-gateway, rate-estimator, scan-assembler") +
                            (o.record ? ", recorder" : "") + "]\n    restart: never\n    ready_s: 1\n" +
                            "    stop_set_on_exit: true\n");

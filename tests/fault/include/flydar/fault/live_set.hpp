@@ -30,6 +30,7 @@ struct SetOptions {
   std::string record_path;
   std::vector<std::string> record_args;  // extra recorder arguments
   std::string restart = "always";        // restart policy of the onboard services
+  std::vector<std::string> sim_args;     // extra simulator arguments (e.g. --laser-unplug-at 8)
 };
 
 class LiveSet {
