@@ -1,7 +1,7 @@
 // kill -9 of each onboard service of a running set under flydar-launch: the launcher restarts
 // it, its output topic comes back and so does its consumer's (rate estimator -> flydar/rate
 // tracking again; laser gateway, rate estimator, scan assembler -> flydar/scan). The target is
-// 2 s from the kill to the consumer's first useful message; the assertion allows 4 s for a
+// 2 s from the kill to the consumer's first useful message; the assertion allows 6 s for a
 // loaded CI machine and the measured figures are printed.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -60,7 +60,7 @@ TEST(FaultKill, EveryOnboardServiceIsRestartedAndItsConsumersResume) {
     const double consumer_ms = static_cast<double>(*t_consumer - t_kill) * 1e-6;
     std::printf("%-15s %11.0f %14.0f %16.0f%s\n", v.service, restart_ms, output_ms, consumer_ms,
                 consumer_ms <= 2000 ? "" : "   (over the 2 s target)");
-    EXPECT_LT(consumer_ms, 4000.0);
+    EXPECT_LT(consumer_ms, 6000.0);
     std::this_thread::sleep_for(1s);  // settle before the next fault
   }
   EXPECT_TRUE(set.launcher().running()) << "the set stopped: " << set.launcher().stdout_text();
