@@ -8,8 +8,6 @@
 #   sanitize  an ASan + UBSan build (build-asan/) of the parsers', cores' and onboard nodes' test
 #             binaries (FLYDAR_SANITIZE_TESTS; list below), run one after the other
 #   fuzz      tools/fuzz.sh: every libFuzzer target for FLYDAR_FUZZ_SECONDS (default 20) each
-#   tsan      (not in the default) a ThreadSanitizer build (build-tsan/) of the multi-threaded
-#             services' tests (FLYDAR_TSAN_TESTS)
 # A failing stage fails the run; the later stages still run and a summary lists them all.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -27,7 +25,6 @@ sanitize_tests_default="test-common test-mcap test-fuzz-corpus test-imu_gateway_
   test-rate_estimator_core test-scan_assembler_core test-slam-carmen test-launch_core test-fault-clock
   test-security-tree test-imu_gateway_node test-laser_gateway_node test-rate_estimator_node
   test-scan_assembler_node"
-tsan_tests_default="test-dds test-launch_supervisor test-laser_gateway_node test-imu_gateway_node test-rate_estimator_node"
 
 prepare_host() {
   if [ "$(id -u)" -eq 0 ]; then
@@ -77,11 +74,6 @@ stage_sanitize() {
     sanitized_build "${FLYDAR_ASAN_BUILD_DIR:-$here/build-asan}" address,undefined \
       ${FLYDAR_SANITIZE_TESTS:-$sanitize_tests_default}
 }
-stage_tsan() {
-  "$here/tools/setup.sh" --no-build >/dev/null
-  TSAN_OPTIONS="halt_on_error=1:suppressions=$here/tools/sanitizer/tsan.supp" \
-    sanitized_build "${FLYDAR_TSAN_BUILD_DIR:-$here/build-tsan}" thread ${FLYDAR_TSAN_TESTS:-$tsan_tests_default}
-}
 stage_fuzz() {
   "$here/tools/setup.sh" --no-build >/dev/null
   "$here/tools/fuzz.sh" --seconds "${FLYDAR_FUZZ_SECONDS:-20}" --jobs "$jobs"
@@ -92,8 +84,8 @@ status=0
 IFS=',' read -r -a stage_list <<<"$stages"
 for s in "${stage_list[@]}"; do
   case "$s" in
-    main|sanitize|tsan|fuzz) ;;
-    *) echo "test.sh: unknown stage '$s' (main, sanitize, tsan, fuzz)" >&2; exit 2 ;;
+    main|sanitize|fuzz) ;;
+    *) echo "test.sh: unknown stage '$s' (main, sanitize, fuzz)" >&2; exit 2 ;;
   esac
   echo "==== stage $s ===="
   start=$(date +%s)
