@@ -53,20 +53,22 @@ run_binaries() {
 # dependencies, the executables they start), run them.
 sanitized_build() {
   local dir=$1 sanitizers=$2; shift 2
-  cmake -S "$here" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLYDAR_WERROR=ON \
-    -DFLYDAR_SANITIZE="$sanitizers" -DCMAKE_CXX_FLAGS="-fno-sanitize-recover=all" >/dev/null
-  ninja -C "$dir" -j "$jobs" "$@"
+  # Warnings are the main stage's job: GCC 12 reports false -Wstringop-overflow under ASan at -O2.
+  # (`|| return`: errexit does not apply inside a function called from `if`.)
+  cmake -S "$here" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLYDAR_WERROR=OFF \
+    -DFLYDAR_SANITIZE="$sanitizers" -DCMAKE_CXX_FLAGS="-fno-sanitize-recover=all" >/dev/null || return 1
+  ninja -C "$dir" -j "$jobs" "$@" || return 1
   prepare_host
   run_binaries "$dir" "$@"
 }
 
 stage_main() {
-  "$here/tools/setup.sh" --ci --build-dir "$build_dir"
+  "$here/tools/setup.sh" --ci --build-dir "$build_dir" || return 1
   prepare_host
   (cd "$build_dir" && ctest --output-on-failure -j "$(nproc)" --timeout 600 "$@")
 }
 stage_sanitize() {
-  "$here/tools/setup.sh" --no-build >/dev/null
+  "$here/tools/setup.sh" --no-build >/dev/null || return 1
   # Leak checks on: the suppressions cover allocations Fast DDS keeps until exit.
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:${ASAN_OPTIONS:-}" \
   LSAN_OPTIONS="suppressions=$here/tools/sanitizer/lsan.supp:print_suppressions=0" \
@@ -75,7 +77,7 @@ stage_sanitize() {
       ${FLYDAR_SANITIZE_TESTS:-$sanitize_tests_default}
 }
 stage_fuzz() {
-  "$here/tools/setup.sh" --no-build >/dev/null
+  "$here/tools/setup.sh" --no-build >/dev/null || return 1
   "$here/tools/fuzz.sh" --seconds "${FLYDAR_FUZZ_SECONDS:-20}" --jobs "$jobs"
 }
 
