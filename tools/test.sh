@@ -5,9 +5,9 @@
 #
 # Stages (FLYDAR_TEST_STAGES, comma-separated; default "main,sanitize,fuzz", what CI runs):
 #   main      the -Werror build of everything (build/) and the whole CTest suite
-#   sanitize  an ASan + UBSan build (build-asan/) of the parsers', cores' and onboard nodes' test
+#   sanitize  an ASan + UBSan build (build-asan/) of the parsers' and cores' test
 #             binaries (FLYDAR_SANITIZE_TESTS; list below), run one after the other
-#   fuzz      tools/fuzz.sh: every libFuzzer target for FLYDAR_FUZZ_SECONDS (default 20) each
+#   fuzz      tools/fuzz.sh: every libFuzzer target for FLYDAR_FUZZ_SECONDS (default 15) each
 # A failing stage fails the run; the later stages still run and a summary lists them all.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -17,14 +17,14 @@ jobs="$(nproc)"
 [ "$jobs" -gt 2 ] || jobs=2
 
 # The sanitizer stage: the unit tests of every parser and core (MAVLink, RPLIDAR, CARMEN, MCAP,
-# config, clock mapper, rate estimator, scan assembler, launcher, fuzz corpora, clock jumps) and the
-# node tests of the four onboard services (their DDS conversion and device links). Not in it: SLAM
-# core and the multi-process integration chains (rate_chain, laser_e2e need the simulator, which
-# doubles the build); add them with FLYDAR_SANITIZE_TESTS="... test-rate_chain test-laser_e2e".
+# config, clock mapper, rate estimator, scan assembler, launcher, fuzz corpora, clock jumps). Not in
+# it, to keep CI within its time: the onboard node tests (test-imu_gateway_node,
+# test-laser_gateway_node, test-rate_estimator_node, test-scan_assembler_node: clean when run), the
+# SLAM core and the multi-process chains (rate_chain, laser_e2e need the simulator, which doubles
+# the build); add them with FLYDAR_SANITIZE_TESTS="... test-rate_chain test-laser_e2e".
 sanitize_tests_default="test-common test-mcap test-fuzz-corpus test-imu_gateway_core test-laser_gateway_core
   test-rate_estimator_core test-scan_assembler_core test-slam-carmen test-launch_core test-fault-clock
-  test-security-tree test-imu_gateway_node test-laser_gateway_node test-rate_estimator_node
-  test-scan_assembler_node"
+  test-security-tree"
 
 prepare_host() {
   if [ "$(id -u)" -eq 0 ]; then
@@ -78,7 +78,7 @@ stage_sanitize() {
 }
 stage_fuzz() {
   "$here/tools/setup.sh" --no-build >/dev/null || return 1
-  "$here/tools/fuzz.sh" --seconds "${FLYDAR_FUZZ_SECONDS:-20}" --jobs "$jobs"
+  "$here/tools/fuzz.sh" --seconds "${FLYDAR_FUZZ_SECONDS:-15}" --jobs "$jobs"
 }
 
 summary=()

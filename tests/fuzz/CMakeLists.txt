@@ -33,6 +33,6 @@ endif()
 
 # Seed generator for corpus/mcap_reader (run by hand; see corpus/README.md).
 if(FLYDAR_BUILD_TESTS)
-  flydar_add_executable(fuzz-make-mcap-seeds SOURCES src/make_mcap_seeds.cpp DEPS flydar_mcap)
+  flydar_add_executable(fuzz-make-mcap-seeds SOURCES src/make_mcap_seeds.cpp DEPS flydar_mcap flydar_common)
   target_compile_definitions(flydar-fuzz-make-mcap-seeds PRIVATE FLYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -1,7 +1,7 @@
 // Writes the MCAP seed files of tests/fuzz/corpus/mcap_reader/ with the project's writer: a few
 // ImuSample-like messages on two channels, metadata, an attachment, several small chunks; zstd
 // and uncompressed, plus an unfinished file (cut inside its last chunk, as after a SIGKILL).
-//   build/bin/fuzz-make-mcap-seeds OUTPUT_DIR
+//   build/bin/flydar-fuzz-make-mcap-seeds --out OUTPUT_DIR
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "flydar/common/cli.hpp"
+#include "flydar/common/config.hpp"
 #include "flydar/mcap/writer.hpp"
 
 namespace {
@@ -41,11 +43,17 @@ void write_seed(const std::string& path, flydar::mcap::Compression compression, 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: fuzz-make-mcap-seeds OUTPUT_DIR\n");
-    return 2;
+  return flydar::cli::guarded_main("flydar-fuzz-make-mcap-seeds", [&] {
+  if (auto path = flydar::cli::find_config_path(argc, argv)) {
+    flydar::ConfigMap c = flydar::ConfigMap::load_file(*path);  // no keys: any key is an error
+    c.finish();
   }
-  const std::filesystem::path dir(argv[1]);
+  std::string out, config_path;
+  CLI::App app{"Writes the MCAP seed files of tests/fuzz/corpus/mcap_reader/", "flydar-fuzz-make-mcap-seeds"};
+  app.add_option("--config", config_path, "YAML configuration (no keys)");
+  app.add_option("--out", out, "Output folder")->required();
+  if (auto rc = flydar::cli::parse(app, argc, argv)) return *rc;
+  const std::filesystem::path dir(out);
   std::filesystem::create_directories(dir);
   std::ifstream in(std::string(FLYDAR_SOURCE_DIR) + "/idl/Imu.idl");
   const std::string idl((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -57,5 +65,6 @@ int main(int argc, char** argv) {
   const std::size_t cut = bytes.size() > 600 ? bytes.size() / 2 : bytes.size();
   std::ofstream(dir / "unfinished.mcap", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(cut));
   std::printf("wrote %s/{zstd,none,unfinished}.mcap\n", dir.string().c_str());
-  return 0;
+  return flydar::cli::kExitOk;
+  });
 }
