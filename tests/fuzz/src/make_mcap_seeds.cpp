@@ -44,27 +44,27 @@ void write_seed(const std::string& path, flydar::mcap::Compression compression, 
 
 int main(int argc, char** argv) {
   return flydar::cli::guarded_main("flydar-fuzz-make-mcap-seeds", [&] {
-  if (auto path = flydar::cli::find_config_path(argc, argv)) {
-    flydar::ConfigMap c = flydar::ConfigMap::load_file(*path);  // no keys: any key is an error
-    c.finish();
-  }
-  std::string out, config_path;
-  CLI::App app{"Writes the MCAP seed files of tests/fuzz/corpus/mcap_reader/", "flydar-fuzz-make-mcap-seeds"};
-  app.add_option("--config", config_path, "YAML configuration (no keys)");
-  app.add_option("--out", out, "Output folder")->required();
-  if (auto rc = flydar::cli::parse(app, argc, argv)) return *rc;
-  const std::filesystem::path dir(out);
-  std::filesystem::create_directories(dir);
-  std::ifstream in(std::string(FLYDAR_SOURCE_DIR) + "/idl/Imu.idl");
-  const std::string idl((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  write_seed((dir / "zstd.mcap").string(), flydar::mcap::Compression::Zstd, idl.substr(0, 400));
-  write_seed((dir / "none.mcap").string(), flydar::mcap::Compression::None, idl.substr(0, 400));
-  // Unfinished: the uncompressed file cut 100 bytes into its summary-less tail.
-  std::ifstream full(dir / "none.mcap", std::ios::binary);
-  std::vector<char> bytes((std::istreambuf_iterator<char>(full)), std::istreambuf_iterator<char>());
-  const std::size_t cut = bytes.size() > 600 ? bytes.size() / 2 : bytes.size();
-  std::ofstream(dir / "unfinished.mcap", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(cut));
-  std::printf("wrote %s/{zstd,none,unfinished}.mcap\n", dir.string().c_str());
-  return flydar::cli::kExitOk;
+    if (auto path = flydar::cli::find_config_path(argc, argv)) {
+      flydar::ConfigMap c = flydar::ConfigMap::load_file(*path);  // no keys: any key is an error
+      c.finish();
+    }
+    std::string out, config_path;
+    CLI::App app{"Writes the MCAP seed files of tests/fuzz/corpus/mcap_reader/", "flydar-fuzz-make-mcap-seeds"};
+    app.add_option("--config", config_path, "YAML configuration (no keys)");
+    app.add_option("--out", out, "Output folder")->required();
+    if (auto rc = flydar::cli::parse(app, argc, argv)) return *rc;
+    const std::filesystem::path dir(out);
+    std::filesystem::create_directories(dir);
+    std::ifstream in(std::string(FLYDAR_SOURCE_DIR) + "/idl/Imu.idl");
+    const std::string idl((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    write_seed((dir / "zstd.mcap").string(), flydar::mcap::Compression::Zstd, idl.substr(0, 400));
+    write_seed((dir / "none.mcap").string(), flydar::mcap::Compression::None, idl.substr(0, 400));
+    // Unfinished: the uncompressed file cut in half (inside a chunk), as after a SIGKILL.
+    std::ifstream full(dir / "none.mcap", std::ios::binary);
+    std::vector<char> bytes((std::istreambuf_iterator<char>(full)), std::istreambuf_iterator<char>());
+    const std::size_t cut = bytes.size() > 600 ? bytes.size() / 2 : bytes.size();
+    std::ofstream(dir / "unfinished.mcap", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(cut));
+    std::printf("wrote %s/{zstd,none,unfinished}.mcap\n", dir.string().c_str());
+    return flydar::cli::kExitOk;
   });
 }
