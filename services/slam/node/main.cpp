@@ -1,7 +1,8 @@
 // flydar-slam: 2D graph SLAM.
 //
 //   flydar-slam --input FILE --trajectory-out traj.tum [--map-out PREFIX] [--odometry] [--config FILE]
-//     offline: FILE is a CARMEN log (.clf, .clf.gz); writes one TUM pose per accepted scan (stamped
+//     offline: FILE is a CARMEN log (.clf, .clf.gz) or an MCAP recording of flydar-record (.mcap,
+//     its flydar/scan samples); writes one TUM pose per accepted scan (stamped
 //     with the scan's own time), PREFIX.pgm + PREFIX.yaml (ROS map_server) and PREFIX.png.
 //   flydar-slam [--config FILE]
 //     live: consumes flydar/scan, publishes flydar/pose per scan and flydar/map about once a
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
     cli::add_common(app, common);
     std::string input, trajectory_out, map_out;
     bool quiet = false;
-    app.add_option("--input", input, "recorded log to process offline (CARMEN .clf / .clf.gz)");
+    app.add_option("--input", input, "recorded log to process offline (CARMEN .clf / .clf.gz, or MCAP .mcap with flydar/scan)");
     app.add_option("--trajectory-out", trajectory_out, "TUM trajectory to write (offline)");
     app.add_option("--map-out", map_out, "map prefix: PREFIX.pgm, PREFIX.yaml, PREFIX.png");
     app.add_flag("--odometry", config.use_odometry, "use the log's odometry");
@@ -65,6 +66,9 @@ int main(int argc, char** argv) {
     for (const auto& [reason, n] : c.rejected) spdlog::warn("rejected {} scans: {}", n, reason);
     for (const auto& [reason, n] : c.points_dropped) spdlog::info("dropped {} points: {}", n, reason);
     if (result.malformed_lines) spdlog::warn("{} malformed lines skipped", result.malformed_lines);
+    if (result.undecodable_messages)
+      spdlog::warn("{} flydar/scan messages skipped: not a PlanarScan", result.undecodable_messages);
+    if (result.file_problems) spdlog::warn("{} damaged parts of the recording skipped", result.file_problems);
     if (c.odometry_ignored) spdlog::warn("odometry ignored at {} scans (invalid or jumping)", c.odometry_ignored);
     if (!trajectory_out.empty()) {
       slam::write_tum(trajectory_out, result.trajectory);

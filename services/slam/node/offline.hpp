@@ -1,6 +1,8 @@
 #pragma once
-// Offline run of the SLAM core over a recorded log (CARMEN .clf / .clf.gz), at full speed.
-// Shared by flydar-slam --input and the benchmark.
+// Offline run of the SLAM core over a recorded log, at full speed: a CARMEN log (.clf / .clf.gz,
+// laser records with odometry) or an MCAP recording of flydar-record (.mcap: its flydar/scan
+// PlanarScan samples, converted as the live node converts them). Shared by flydar-slam --input and
+// the benchmarks.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -14,13 +16,15 @@ namespace flydar::slam {
 struct OfflineResult {
   std::vector<StampedPose2> trajectory;  // one pose per accepted scan, after the final optimisation
   SlamCounters counters;
-  std::uint64_t malformed_lines = 0;
+  std::uint64_t malformed_lines = 0;     // CARMEN: lines skipped
+  std::uint64_t undecodable_messages = 0;  // MCAP: flydar/scan messages that were not a PlanarScan
+  std::uint64_t file_problems = 0;       // MCAP: damaged parts of the file the reader skipped
   double data_duration_s = 0.0;          // last stamp - first stamp
   std::size_t scans_read = 0;
 };
 
 // progress(fraction of the input read, scans so far). Throws std::runtime_error if the input
-// cannot be opened or has an unknown format. `slam` receives the scans and keeps the result.
+// cannot be opened, has an unknown format, or (MCAP) holds no flydar/scan channel of PlanarScan. `slam` receives the scans and keeps the result.
 OfflineResult run_offline(const std::string& input, Slam& slam,
                           const std::function<void(double, std::size_t)>& progress = {});
 
