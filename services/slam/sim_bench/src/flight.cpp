@@ -3,10 +3,12 @@
 #include <time.h>
 
 #include <cmath>
+#include <map>
 #include <optional>
 #include <stdexcept>
 
 #include "flydar/common/frames.hpp"
+#include "flydar/dds/convert.hpp"
 #include "flydar/common/progress.hpp"
 #include "flydar/eval_scan/ideal_ticks.hpp"
 #include "flydar/plot/map_render.hpp"
@@ -175,8 +177,11 @@ FlightResult run_flight(const FlightOptions& o, const slam::SlamConfig& config) 
   FlightResult r;
   const double cpu0 = thread_cpu_s();
   slam::Slam core(config);
+  std::map<std::int64_t, std::int64_t> mid_of;  // end stamp -> mid-revolution instant
   r.info = simulate_scans(o, [&](const msg::PlanarScan& m) {
     const slam::Scan scan = slam::from_msg(m);
+    const std::int64_t start = dds::from_msg_time(m.start_stamp());
+    mid_of[scan.stamp_ns] = start + (scan.stamp_ns - start) / 2;
     const double t0 = thread_cpu_s();
     core.add_scan(scan);
     r.slam_cpu_s += thread_cpu_s() - t0;
@@ -191,6 +196,15 @@ FlightResult run_flight(const FlightOptions& o, const slam::SlamConfig& config) 
   r.trajectory = slam::to_stamped(core.trajectory());
   r.truth = truth_at(r.info, r.trajectory);
   if (!r.trajectory.empty()) r.ate = eval::slam::absolute_trajectory_error(r.trajectory, r.truth);
+  // The same poses against the truth half a revolution earlier (the middle of each scan's samples).
+  std::vector<slam::StampedPose2> at_mid;
+  for (const auto& p : r.trajectory) {
+    const auto it = mid_of.find(p.stamp_ns);
+    at_mid.push_back({it == mid_of.end() ? p.stamp_ns : it->second, p.pose});
+  }
+  auto truth_mid = truth_at(r.info, at_mid);
+  for (std::size_t i = 0; i < truth_mid.size(); ++i) truth_mid[i].stamp_ns = r.trajectory[i].stamp_ns;
+  if (!r.trajectory.empty()) r.ate_mid = eval::slam::absolute_trajectory_error(r.trajectory, truth_mid);
   r.map = core.map();
   return r;
 }

@@ -31,7 +31,7 @@ constexpr double kAteGoalM = 0.05;   // issue 6
 
 // What a child reports (plain values through a pipe).
 struct Row {
-  double sim_s = 0, ate_rms_m = 0, ate_max_m = 0, slam_cpu_s = 0, total_cpu_s = 0;
+  double sim_s = 0, ate_rms_m = 0, ate_max_m = 0, ate_mid_rms_m = 0, ate_mid_max_m = 0, slam_cpu_s = 0, total_cpu_s = 0;
   std::uint64_t scans = 0, accepted = 0, matched = 0, loops = 0, nodes = 0, submaps = 0;
   std::uint64_t slam_memory_bytes = 0;
 };
@@ -50,6 +50,8 @@ Row run_child(const FlightOptions& o, const slam::SlamConfig& config, const std:
   row.sim_s = r.info.sim_seconds;
   row.ate_rms_m = r.ate.rms_m;
   row.ate_max_m = r.ate.max_m;
+  row.ate_mid_rms_m = r.ate_mid.rms_m;
+  row.ate_mid_max_m = r.ate_mid.max_m;
   row.slam_cpu_s = r.slam_cpu_s;
   row.total_cpu_s = r.total_cpu_s;
   row.scans = r.scans;
@@ -62,7 +64,7 @@ Row run_child(const FlightOptions& o, const slam::SlamConfig& config, const std:
   if (!out_dir.empty()) {
     const std::string stem = out_dir + "/" + o.world + "-" + rate_source_name(o.rate);
     char title[160];
-    std::snprintf(title, sizeof title, "%s survey, rate from %s: SLAM (red) vs truth (black), ATE RMS %.3f m",
+    std::snprintf(title, sizeof title, "%s survey, rate from %s: SLAM trajectory and truth, ATE RMS %.3f m",
                   o.world.c_str(), rate_source_name(o.rate), r.ate.rms_m);
     write_flight_png(r, stem + ".png", title);
     slam::write_tum(stem + ".tum", r.trajectory);
@@ -135,9 +137,9 @@ int main(int argc, char** argv) {
     if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
     std::printf("SLAM on simulated survey flights (seed %llu, config %s)\n\n", static_cast<unsigned long long>(seed),
                 config_path.c_str());
-    std::printf("| world | rate from | flight s | scans | accepted | ATE RMS m | ATE max m | SLAM scans/CPU-s | x 5.8 Hz | "
+    std::printf("| world | rate from | flight s | scans | accepted | ATE RMS m | ATE max m | ATE RMS / max m, truth at mid-scan | SLAM scans/CPU-s | x 5.8 Hz | "
                 "run CPU s | peak RSS MB | SLAM MB | nodes | submaps | loops | goals |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     int failures = 0;
     for (const auto& world : split(worlds)) {
       for (const RateSource source : sources) {
@@ -156,10 +158,10 @@ int main(int argc, char** argv) {
         const double per_s = static_cast<double>(r.scans) / std::max(r.slam_cpu_s, 1e-9);
         const bool ate_ok = r.ate_rms_m <= kAteGoalM && r.matched > 0;
         const bool speed_ok = per_s >= 10.0 * kScanRateHz;
-        std::printf("| %s | %s | %.0f | %llu | %llu | %.4f | %.4f | %.0f | %.0fx | %.1f | %.0f | %.1f | %llu | %llu | %llu | "
+        std::printf("| %s | %s | %.0f | %llu | %llu | %.4f | %.4f | %.4f / %.4f | %.0f | %.0fx | %.1f | %.0f | %.1f | %llu | %llu | %llu | "
                     "%s |\n",
                     world.c_str(), rate_source_name(source), r.sim_s, static_cast<unsigned long long>(r.scans),
-                    static_cast<unsigned long long>(r.accepted), r.ate_rms_m, r.ate_max_m, per_s, per_s / kScanRateHz,
+                    static_cast<unsigned long long>(r.accepted), r.ate_rms_m, r.ate_max_m, r.ate_mid_rms_m, r.ate_mid_max_m, per_s, per_s / kScanRateHz,
                     r.total_cpu_s, res->second, static_cast<double>(r.slam_memory_bytes) / 1e6,
                     static_cast<unsigned long long>(r.nodes), static_cast<unsigned long long>(r.submaps),
                     static_cast<unsigned long long>(r.loops),

@@ -69,6 +69,7 @@ struct FlightResult {
   std::vector<slam::StampedPose2> trajectory;  // after finish(), one per accepted scan (end_stamp)
   std::vector<slam::StampedPose2> truth;       // truth_at(trajectory)
   eval::slam::AteResult ate;                   // against the truth at each pose's stamp
+  eval::slam::AteResult ate_mid;               // against the truth at the middle of each pose's scan
   double slam_cpu_s = 0.0;           // thread CPU time spent in the SLAM core (add_scan + finish)
   double total_cpu_s = 0.0;          // thread CPU time of the whole run (simulator included)
   std::size_t slam_memory_bytes = 0; // the core's own estimate after finish()
