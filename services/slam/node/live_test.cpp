@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <csignal>
 #include <filesystem>
 #include <map>
@@ -85,7 +86,9 @@ TEST(SlamLive, PosePerScanAndTransientLocalMapForALateSubscriber) {
     const auto it = revolution_of.find(dds::from_msg_time(poses[i].stamp()));
     ASSERT_NE(it, revolution_of.end()) << "pose " << i << " has the stamp of no scan";
     EXPECT_EQ(poses[i].scan_revolution(), it->second);
-    if (i > 0) EXPECT_GT(dds::from_msg_time(poses[i].stamp()), dds::from_msg_time(poses[i - 1].stamp()));
+    if (i > 0) {
+      EXPECT_GT(dds::from_msg_time(poses[i].stamp()), dds::from_msg_time(poses[i - 1].stamp()));
+    }
   }
   // The lab is 8 x 6 m: every pose inside it, relative to the first.
   for (const auto& p : poses) {
@@ -106,20 +109,23 @@ TEST(SlamLive, PosePerScanAndTransientLocalMapForALateSubscriber) {
   const msg::OccupancyGrid& map = maps.back();
   EXPECT_NEAR(map.resolution_m(), 0.05f, 1e-6);
   ASSERT_EQ(map.data().size(), static_cast<std::size_t>(map.width()) * map.height());
-  const double w_m = map.width() * map.resolution_m(), h_m = map.height() * map.resolution_m();
+  const double w_m = static_cast<double>(map.width()) * static_cast<double>(map.resolution_m());
+  const double h_m = static_cast<double>(map.height()) * static_cast<double>(map.resolution_m());
   EXPECT_GT(w_m, 6.0);  // the lab's walls seen from inside: about 8 x 6 m, plus what shows through
   EXPECT_GT(h_m, 4.5);
   EXPECT_LT(w_m, 40.0);
   EXPECT_LT(h_m, 40.0);
   std::size_t occupied = 0, free = 0;
-  for (const auto v : map.data()) {
-    occupied += v == 100;
-    free += v == 0;
+  for (const auto v : map.data()) {  // probabilities 0..100; map_saver's trinary thresholds
+    occupied += v >= 65;
+    free += v >= 0 && v <= 25;
   }
   // Walls of 28 m perimeter at 5 cm: ~560 cells; free floor of ~40 m^2: ~16000 cells.
   EXPECT_GT(occupied, 300u);
   EXPECT_GT(free, 5000u);
   EXPECT_GT(free, 5 * occupied);
+  std::printf("%zu scans published, %zu poses; late subscriber: map %u x %u cells, %zu occupied, %zu free\n",
+              scans.size(), poses.size(), map.width(), map.height(), occupied, free);
 
   EXPECT_EQ(node.stop(5000ms), 0) << node.stderr_text();
   for (const char* ext : {".pgm", ".yaml", ".png"}) EXPECT_TRUE(std::filesystem::exists(dir + "/map" + ext)) << ext;
