@@ -12,4 +12,6 @@ target_include_directories(flydar_slam_sim PRIVATE ${PROJECT_SOURCE_DIR})
 
 flydar_add_bench(slam-flight SOURCES src/slam_flight_bench.cpp DEPS flydar_slam_sim flydar_slam_core flydar_common)
 flydar_add_gtest(slam-flight SOURCES src/flight_test.cpp
-  DEPS flydar_slam_sim flydar_slam_offline flydar_slam_convert flydar_record_core LABELS integration TIMEOUT 120)
+  DEPS flydar_slam_sim flydar_slam_offline flydar_slam_convert flydar_record_core flydar_test_support
+  LABELS integration TIMEOUT 120)
+flydar_test_depends(test-slam-flight flydar-slam)

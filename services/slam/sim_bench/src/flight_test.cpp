@@ -16,6 +16,7 @@
 #include "flydar/record/recording.hpp"
 #include "flydar/slam/config.hpp"
 #include "flydar/slam/tum.hpp"
+#include "flydar/testing/process.hpp"
 #include "offline.hpp"
 
 namespace flydar::slam_sim {
@@ -107,6 +108,14 @@ TEST(SlamFlight, RecordingThroughTheOfflineMcapInput) {
   EXPECT_EQ(ate.matched, r.trajectory.size());
   EXPECT_LT(ate.rms_m, 0.05);
   EXPECT_LT(ate.max_m, 0.15);
+
+  // The same file through the executable: exit 0, one TUM pose per accepted scan, the map files.
+  const std::string tum = temp("flight.tum"), map = temp("flight-map");
+  testing::ChildProcess slam_cli(testing::bin_path("flydar-slam"),
+                                 {"--input", path, "--trajectory-out", tum, "--map-out", map, "--quiet"});
+  ASSERT_EQ(slam_cli.wait(std::chrono::seconds(60)), 0) << slam_cli.stderr_text();
+  EXPECT_EQ(slam::read_tum(tum).size(), r.trajectory.size());
+  for (const char* ext : {".pgm", ".yaml", ".png"}) EXPECT_TRUE(std::filesystem::exists(map + ext)) << ext;
   std::filesystem::remove(path);
 }
 
