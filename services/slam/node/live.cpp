@@ -18,6 +18,7 @@
 #include "flydar/dds/reader.hpp"
 #include "flydar/dds/topics.hpp"
 #include "flydar/dds/writer.hpp"
+#include "flydar/eval/slam/map_picture.hpp"
 #include "flydar/slam/map_io.hpp"
 #include "live.hpp"
 
@@ -83,7 +84,9 @@ int run_live(const SlamConfig& config, const cli::CommonOptions& common, const s
   map_writer.write(to_map_msg(map, host_now_ns(), map_seq++));
   if (!map_out.empty() && map.width > 0) {
     write_map_pgm_yaml(map_out, map);
-    write_png(map_out + ".png", render_map(map, 1));
+    std::vector<Rigid2> path;
+    for (const auto& p : core.trajectory()) path.push_back(p.pose);
+    eval::slam::write_map_picture(map_out + ".png", map, {{path, "trajectory", plot::colors::cycle(1)}}, "flydar-slam (live)");
     spdlog::info("map: {}.pgm/.yaml/.png", map_out);
   }
   return cli::kExitOk;

@@ -18,6 +18,7 @@
 #include "flydar/common/log.hpp"
 #include "flydar/common/progress.hpp"
 #include "flydar/slam/config.hpp"
+#include "flydar/eval/slam/map_picture.hpp"
 #include "flydar/slam/map_io.hpp"
 #include "live.hpp"
 #include "offline.hpp"
@@ -77,11 +78,9 @@ int main(int argc, char** argv) {
     if (!map_out.empty()) {
       const auto map = core.map();
       slam::write_map_pgm_yaml(map_out, map);
-      auto image = slam::render_map(map, 1);
       std::vector<slam::Rigid2> path;
       for (const auto& p : result.trajectory) path.push_back(p.pose);
-      slam::draw_path(image, map, 1, path, {220, 30, 30});
-      slam::write_png(map_out + ".png", image);
+      eval::slam::write_map_picture(map_out + ".png", map, {{path, "trajectory", plot::colors::cycle(1)}}, input);
       spdlog::info("map: {}.pgm/.yaml/.png ({} x {} cells)", map_out, map.width, map.height);
     }
     return 0;

@@ -5,13 +5,12 @@
 #include <cmath>
 #include <map>
 #include <optional>
-#include <stdexcept>
 
 #include "flydar/common/frames.hpp"
 #include "flydar/dds/convert.hpp"
 #include "flydar/common/progress.hpp"
 #include "flydar/eval_scan/ideal_ticks.hpp"
-#include "flydar/plot/map_render.hpp"
+#include "flydar/eval/slam/map_picture.hpp"
 #include "flydar/rate_estimator/config.hpp"
 #include "flydar/rate_estimator/tick_driver.hpp"
 #include "flydar/scan_assembler/assembler.hpp"
@@ -210,21 +209,14 @@ FlightResult run_flight(const FlightOptions& o, const slam::SlamConfig& config) 
 }
 
 void write_flight_png(const FlightResult& r, const std::string& path, const std::string& title) {
-  const auto& m = r.map;
-  plot::GridView grid{m.width, m.height, m.resolution_m, m.origin_x_m, m.origin_y_m, m.data.data()};
-  plot::MapImage img(grid, {.px_per_cell = 2, .crop_to_known = true, .title = title});
   // Truth into the SLAM map frame with the inverse of the ATE alignment (truth = T * estimate).
-  const auto& T = r.ate.T_truth_estimate;
-  const double c = std::cos(T.theta), s = std::sin(T.theta);
-  std::vector<plot::Point> truth, est;
-  for (const auto& p : r.truth) {
-    const double dx = p.pose.x - T.x, dy = p.pose.y - T.y;
-    truth.push_back({c * dx + s * dy, -s * dx + c * dy});
-  }
-  for (const auto& p : r.trajectory) est.push_back({p.pose.x, p.pose.y});
-  img.trajectory(truth, "truth", plot::colors::kBlack, 1.5);
-  img.trajectory(est, "SLAM", plot::colors::cycle(3), 2.0);
-  if (const auto st = img.save_png(path); !st) throw std::runtime_error(st.error);
+  const slam::Rigid2 T_map_truth = r.ate.T_truth_estimate.inverse();
+  std::vector<slam::Rigid2> truth, estimate;
+  for (const auto& p : r.truth) truth.push_back(T_map_truth * p.pose);
+  for (const auto& p : r.trajectory) estimate.push_back(p.pose);
+  eval::slam::write_map_picture(path, r.map,
+                                {{truth, "truth", plot::colors::kBlack, 1.5}, {estimate, "SLAM", plot::colors::cycle(1)}},
+                                title);
 }
 
 }  // namespace flydar::slam_sim

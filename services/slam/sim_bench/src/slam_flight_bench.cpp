@@ -64,7 +64,7 @@ Row run_child(const FlightOptions& o, const slam::SlamConfig& config, const std:
   if (!out_dir.empty()) {
     const std::string stem = out_dir + "/" + o.world + "-" + rate_source_name(o.rate);
     char title[160];
-    std::snprintf(title, sizeof title, "%s survey, rate from %s: SLAM trajectory and truth, ATE RMS %.3f m",
+    std::snprintf(title, sizeof title, "%s, rate %s: ATE %.3f m",
                   o.world.c_str(), rate_source_name(o.rate), r.ate.rms_m);
     write_flight_png(r, stem + ".png", title);
     slam::write_tum(stem + ".tum", r.trajectory);
@@ -134,6 +134,7 @@ int main(int argc, char** argv) {
       else if (r == "truth") sources.push_back(RateSource::Truth);
       else throw flydar::cli::UsageError("--rates: unknown source '" + r + "' (estimator, truth)");
     }
+    for (const auto& world : split(worlds)) flydar::sim::World::load(world);  // a bad name: exit 2 before any run
     if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
     std::printf("SLAM on simulated survey flights (seed %llu, config %s)\n\n", static_cast<unsigned long long>(seed),
                 config_path.c_str());

@@ -15,56 +15,15 @@
 #include "flydar/common/config.hpp"
 #include "flydar/common/log.hpp"
 #include "flydar/eval/slam/metrics.hpp"
-#include "flydar/slam/map_io.hpp"
+#include "flydar/eval/slam/map_picture.hpp"
+#include "flydar/map/map_io.hpp"
 
 using namespace flydar;
 
 namespace {
 
-// Reads PREFIX.yaml + PREFIX.pgm written by flydar-slam (P5, map_server trinary values).
-slam::OccupancyMap read_map(const std::string& prefix) {
-  slam::OccupancyMap map;
-  std::ifstream yaml(prefix + ".yaml");
-  if (!yaml) throw cli::UsageError("cannot open map '" + prefix + ".yaml'");
-  std::string line;
-  while (std::getline(yaml, line)) {
-    if (line.rfind("resolution:", 0) == 0) map.resolution_m = std::stod(line.substr(11));
-    if (line.rfind("origin:", 0) == 0) {
-      std::sscanf(line.c_str(), "origin: [%lf, %lf", &map.origin_x_m, &map.origin_y_m);
-    }
-  }
-  std::ifstream pgm(prefix + ".pgm", std::ios::binary);
-  std::string magic;
-  pgm >> magic;
-  if (magic != "P5") throw cli::UsageError("'" + prefix + ".pgm' is not a binary PGM");
-  auto skip = [&] {
-    pgm >> std::ws;
-    while (pgm.peek() == '#') {
-      std::getline(pgm, line);
-      pgm >> std::ws;
-    }
-  };
-  int maxval = 0;
-  skip();
-  pgm >> map.width;
-  skip();
-  pgm >> map.height;
-  skip();
-  pgm >> maxval;
-  pgm.get();
-  std::vector<unsigned char> pixels(static_cast<std::size_t>(map.width) * map.height);
-  pgm.read(reinterpret_cast<char*>(pixels.data()), static_cast<std::streamsize>(pixels.size()));
-  if (!pgm) throw cli::UsageError("'" + prefix + ".pgm' is truncated");
-  map.data.resize(pixels.size());
-  for (int y = 0; y < map.height; ++y) {
-    for (int x = 0; x < map.width; ++x) {
-      const int v = pixels[static_cast<std::size_t>(map.height - 1 - y) * map.width + x];
-      map.data[static_cast<std::size_t>(y) * map.width + x] =
-          v == 205 ? std::int8_t{-1} : static_cast<std::int8_t>((255 - v) * 100 / 255);
-    }
-  }
-  return map;
-}
+// Reads PREFIX.yaml + its image (ROS map_server form, as flydar-slam writes it) through common/map.
+slam::OccupancyMap read_map(const std::string& prefix) { return eval::slam::from_common_map(load_map(prefix + ".yaml")); }
 
 // A blank map covering the poses (for pictures without a map).
 slam::OccupancyMap blank_map(const std::vector<std::vector<slam::Rigid2>>& paths) {
@@ -149,11 +108,11 @@ int main(int argc, char** argv) {
     }
     if (!png.empty()) {
       const slam::OccupancyMap map = map_prefix.empty() ? blank_map({est_path, truth_path}) : read_map(map_prefix);
-      auto image = slam::render_map(map, 1);
-      if (!truth_path.empty()) slam::draw_path(image, map, 1, truth_path, {30, 160, 30});
-      slam::draw_path(image, map, 1, est_path, {220, 30, 30});
-      slam::write_png(png, image);
-      std::printf("picture: %s (red: estimate%s)\n", png.c_str(), truth_path.empty() ? "" : ", green: truth");
+      std::vector<eval::slam::PathOverlay> paths;
+      if (!truth_path.empty()) paths.push_back({truth_path, "truth (aligned)", plot::colors::kBlack, 1.5});
+      paths.push_back({est_path, "estimate", plot::colors::cycle(1), 2.0});
+      eval::slam::write_map_picture(png, map, paths, trajectory);
+      std::printf("picture: %s\n", png.c_str());
     }
     return 0;
   });
