@@ -76,6 +76,7 @@ TEST(SlamMcap, ReadsScansInOrderAndCountsUndecodableOnes) {
   EXPECT_EQ(r.undecodable_messages, 1u);
   EXPECT_EQ(r.counters.scans_in, 5u);
   EXPECT_NEAR(r.data_duration_s, 4 * 0.172, 1e-9);
+  std::filesystem::remove(path);
 }
 
 TEST(SlamMcap, RefusesFilesWithoutScansOrWithAnotherType) {
@@ -108,6 +109,7 @@ TEST(SlamMcap, RefusesFilesWithoutScansOrWithAnotherType) {
   EXPECT_THROW(read_mcap_scans(temp("missing.mcap"), nothing), std::runtime_error);
   Slam slam;
   EXPECT_THROW(run_offline(none, slam), std::runtime_error);
+  std::filesystem::remove_all(std::filesystem::path(none).parent_path());
 }
 
 }  // namespace

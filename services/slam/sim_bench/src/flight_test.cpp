@@ -116,7 +116,7 @@ TEST(SlamFlight, RecordingThroughTheOfflineMcapInput) {
   ASSERT_EQ(slam_cli.wait(std::chrono::seconds(60)), 0) << slam_cli.stderr_text();
   EXPECT_EQ(slam::read_tum(tum).size(), r.trajectory.size());
   for (const char* ext : {".pgm", ".yaml", ".png"}) EXPECT_TRUE(std::filesystem::exists(map + ext)) << ext;
-  std::filesystem::remove(path);
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
 }
 
 }  // namespace
