@@ -54,8 +54,10 @@ run_binaries() {
 sanitized_build() {
   local dir=$1 sanitizers=$2; shift 2
   # Warnings are the main stage's job: GCC 12 reports false -Wstringop-overflow under ASan at -O2.
+  # -O1 with line tables: the usual sanitizer build (full stack traces, a third faster to compile).
   # (`|| return`: errexit does not apply inside a function called from `if`.)
   cmake -S "$here" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLYDAR_WERROR=OFF \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DFLYDAR_SANITIZE="$sanitizers" -DCMAKE_CXX_FLAGS="-fno-sanitize-recover=all" >/dev/null || return 1
   ninja -C "$dir" -j "$jobs" "$@" || return 1
   prepare_host

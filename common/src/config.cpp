@@ -7,11 +7,20 @@
 namespace flydar {
 namespace {
 std::string describe(const std::string& file, const std::string& key, int line, const std::string& what) {
+  // Appends only: GCC 12 at -O3 reports a false -Wrestrict on `":" + std::to_string(...)`.
   std::string s = file.empty() ? std::string("<config>") : file;
-  if (line > 0) s += ":" + std::to_string(line);
+  if (line > 0) {
+    s += ':';
+    s += std::to_string(line);
+  }
   s += ": ";
-  if (!key.empty()) s += "key '" + key + "' ";
-  return s + what;
+  if (!key.empty()) {
+    s += "key '";
+    s += key;
+    s += "' ";
+  }
+  s += what;
+  return s;
 }
 }  // namespace
 

@@ -9,6 +9,9 @@ namespace {
 
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 bool same(const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+Vec3 widened(float x, float y, float z) {
+  return {static_cast<double>(x), static_cast<double>(y), static_cast<double>(z)};
+}
 Vec3 scaled(std::int16_t x, std::int16_t y, std::int16_t z, double k) {
   return {x * k, y * k, z * k};
 }
@@ -28,9 +31,9 @@ std::optional<SampleBuilder::Decoded> SampleBuilder::decode(const mavlink::Frame
       const auto m = mavlink::decode_highres_imu(frame);
       d.device_us = m.time_usec;
       d.source = Source::HighresImu;
-      d.accel = {m.xacc, m.yacc, m.zacc};
-      d.gyro = {m.xgyro, m.ygyro, m.zgyro};
-      d.mag = {m.xmag, m.ymag, m.zmag};
+      d.accel = widened(m.xacc, m.yacc, m.zacc);
+      d.gyro = widened(m.xgyro, m.ygyro, m.zgyro);
+      d.mag = widened(m.xmag, m.ymag, m.zmag);
       d.fresh = static_cast<std::uint16_t>(m.fields_updated & (kFreshAccel | kFreshGyro | kFreshMag));
       d.temperature_c = m.temperature;
       d.imu_id = m.id;
