@@ -20,11 +20,14 @@
 #include "flydar/dds/writer.hpp"
 #include "flydar/eval/slam/map_picture.hpp"
 #include "flydar/slam/map_io.hpp"
+#include "flydar/slam/tum.hpp"
 #include "live.hpp"
+#include "offline.hpp"
 
 namespace flydar::slam {
 
-int run_live(const SlamConfig& config, const cli::CommonOptions& common, const std::string& map_out) {
+int run_live(const SlamConfig& config, const cli::CommonOptions& common, const std::string& map_out,
+             const std::string& trajectory_out) {
   dds::Node node("slam", common);
   Slam core(config);
   dds::Writer<msg::Pose2DStamped> pose_writer(node.participant(), topics::kPose);
@@ -88,6 +91,11 @@ int run_live(const SlamConfig& config, const cli::CommonOptions& common, const s
     for (const auto& p : core.trajectory()) path.push_back(p.pose);
     eval::slam::write_map_picture(map_out + ".png", map, {{path, "trajectory", plot::colors::cycle(1)}}, "flydar-slam (live)");
     spdlog::info("map: {}.pgm/.yaml/.png", map_out);
+  }
+  if (!trajectory_out.empty()) {
+    const auto poses = to_stamped(core.trajectory());
+    write_tum(trajectory_out, poses);
+    spdlog::info("trajectory: {} ({} poses)", trajectory_out, poses.size());
   }
   return cli::kExitOk;
 }

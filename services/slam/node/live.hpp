@@ -7,7 +7,9 @@
 
 namespace flydar::slam {
 
-// Runs until SIGINT/SIGTERM; writes the final map to `map_out` (PREFIX) if given. Returns the exit code.
-int run_live(const SlamConfig& config, const cli::CommonOptions& common, const std::string& map_out);
+// Runs until SIGINT/SIGTERM; then writes the final map to `map_out` (PREFIX.pgm/.yaml/.png) and the
+// trajectory after the final optimisation to `trajectory_out` (TUM), each if given. Returns the exit code.
+int run_live(const SlamConfig& config, const cli::CommonOptions& common, const std::string& map_out,
+             const std::string& trajectory_out);
 
 }  // namespace flydar::slam

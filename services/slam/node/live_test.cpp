@@ -1,7 +1,8 @@
 // flydar-slam as a real process on DDS (its own domain): a test publisher sends simulated Flydar
 // scans on flydar/scan; the node must publish one Pose2DStamped per accepted scan (stamp, seq and
 // revolution of that scan) and the map on flydar/map, transient local, so that a subscriber that
-// joins after the last scan still receives the latest map. SIGTERM: exit 0 and the map files.
+// joins after the last scan still receives the latest map. SIGTERM: exit 0, the map files and the
+// trajectory (TUM).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -18,6 +19,7 @@
 #include "flydar/dds/reader.hpp"
 #include "flydar/dds/topics.hpp"
 #include "flydar/dds/writer.hpp"
+#include "flydar/slam/tum.hpp"
 #include "flydar/slam_sim/flight.hpp"
 #include "flydar/testing/process.hpp"
 
@@ -26,22 +28,23 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::vector<msg::PlanarScan> simulated_scans(double seconds) {
+std::vector<msg::PlanarScan> simulated_scans(double seconds, slam_sim::FlightInfo& info) {
   slam_sim::FlightOptions o;
   o.world = "lab";
   o.duration_s = seconds;
   std::vector<msg::PlanarScan> scans;
-  slam_sim::simulate_scans(o, [&](const msg::PlanarScan& s) { scans.push_back(s); });
+  info = slam_sim::simulate_scans(o, [&](const msg::PlanarScan& s) { scans.push_back(s); });
   return scans;
 }
 
 TEST(SlamLive, PosePerScanAndTransientLocalMapForALateSubscriber) {
-  const std::vector<msg::PlanarScan> scans = simulated_scans(22.0);
+  slam_sim::FlightInfo flight;
+  const std::vector<msg::PlanarScan> scans = simulated_scans(22.0, flight);
   ASSERT_GT(scans.size(), 80u);
 
   const int domain = testing::unique_domain();
   const std::string dir = testing::temp_dir("slam_live");
-  testing::ChildProcess node(testing::bin_path("flydar-slam"), {"--map-out", dir + "/map", "--log-level", "warn"},
+  testing::ChildProcess node(testing::bin_path("flydar-slam"), {"--map-out", dir + "/map", "--trajectory-out", dir + "/live.tum", "--log-level", "warn"},
                              {{"FLYDAR_DDS_DOMAIN", std::to_string(domain)}});
 
   dds::ParticipantOptions po;
@@ -129,6 +132,14 @@ TEST(SlamLive, PosePerScanAndTransientLocalMapForALateSubscriber) {
 
   EXPECT_EQ(node.stop(5000ms), 0) << node.stderr_text();
   for (const char* ext : {".pgm", ".yaml", ".png"}) EXPECT_TRUE(std::filesystem::exists(dir + "/map" + ext)) << ext;
+  // The trajectory after the final optimisation: one pose per published pose, the same stamps.
+  const auto tum = slam::read_tum(dir + "/live.tum");
+  ASSERT_EQ(tum.size(), poses.size());
+  for (std::size_t i = 0; i < tum.size(); ++i) EXPECT_EQ(tum[i].stamp_ns, dds::from_msg_time(poses[i].stamp()));
+  const auto ate = eval::slam::absolute_trajectory_error(tum, slam_sim::truth_at(flight, tum));
+  std::printf("live trajectory against the simulator's truth: ATE RMS %.4f m, max %.4f m\n", ate.rms_m, ate.max_m);
+  EXPECT_EQ(ate.matched, tum.size());
+  EXPECT_LT(ate.rms_m, 0.05);
   std::filesystem::remove_all(dir);
 }
 

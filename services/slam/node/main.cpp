@@ -4,9 +4,9 @@
 //     offline: FILE is a CARMEN log (.clf, .clf.gz) or an MCAP recording of flydar-record (.mcap,
 //     its flydar/scan samples); writes one TUM pose per accepted scan (stamped
 //     with the scan's own time), PREFIX.pgm + PREFIX.yaml (ROS map_server) and PREFIX.png.
-//   flydar-slam [--config FILE]
+//   flydar-slam [--config FILE] [--map-out PREFIX] [--trajectory-out traj.tum]
 //     live: consumes flydar/scan, publishes flydar/pose per scan and flydar/map about once a
-//     second (needs the DDS implementation of common/dds).
+//     second (transient local); on SIGINT/SIGTERM writes the final map and trajectory if asked.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -35,15 +35,14 @@ int main(int argc, char** argv) {
     std::string input, trajectory_out, map_out;
     bool quiet = false;
     app.add_option("--input", input, "recorded log to process offline (CARMEN .clf / .clf.gz, or MCAP .mcap with flydar/scan)");
-    app.add_option("--trajectory-out", trajectory_out, "TUM trajectory to write (offline)");
+    app.add_option("--trajectory-out", trajectory_out, "TUM trajectory to write (offline; live: at shutdown)");
     app.add_option("--map-out", map_out, "map prefix: PREFIX.pgm, PREFIX.yaml, PREFIX.png");
     app.add_flag("--odometry", config.use_odometry, "use the log's odometry");
     app.add_option("--resolution", config.resolution_m, "submap resolution, m")->capture_default_str();
     app.add_flag("--quiet", quiet, "no progress bar");
     if (auto rc = cli::parse(app, argc, argv)) return *rc;
     if (input.empty()) {
-      if (!trajectory_out.empty()) throw cli::UsageError("--trajectory-out needs --input");
-      return slam::run_live(config, common, map_out);
+      return slam::run_live(config, common, map_out, trajectory_out);
     }
     if (trajectory_out.empty() && map_out.empty()) throw cli::UsageError("--input needs --trajectory-out and/or --map-out");
 
