@@ -57,7 +57,11 @@ HealthPublisher::HealthPublisher(Participant& participant, std::string service, 
 }
 
 HealthPublisher::~HealthPublisher() {
-  stop_ = true;
+  {
+    std::lock_guard lock(stop_mutex_);
+    stop_ = true;
+  }
+  stop_cv_.notify_all();
   if (thread_.joinable()) thread_.join();
   publish_now();
 }
@@ -65,11 +69,13 @@ HealthPublisher::~HealthPublisher() {
 void HealthPublisher::run() {
   const auto period = std::chrono::nanoseconds(s_to_ns(period_s_));
   auto next = std::chrono::steady_clock::now() + period;
-  while (!stop_) {
-    std::this_thread::sleep_until(std::min(next, std::chrono::steady_clock::now() + std::chrono::milliseconds(50)));
-    if (std::chrono::steady_clock::now() < next) continue;
-    next += period;
+  std::unique_lock lock(stop_mutex_);
+  // One wake-up per period (no short polling sleeps); the destructor's notify ends the wait.
+  while (!stop_cv_.wait_until(lock, next, [this] { return stop_; })) {
+    next = std::max(next + period, std::chrono::steady_clock::now());  // no burst after a stall
+    lock.unlock();
     publish_now();
+    lock.lock();
   }
 }
 

@@ -16,9 +16,10 @@ TEST(ImuGatewayConfig, ShippedFilesLoad) {
     ConfigMap map = ConfigMap::load_file(e.path().string());
     std::string device, replay;
     std::uint32_t baud = 0;
+    double read_period_ms = 0.0;
     SampleBuilderConfig c;
     EXPECT_NO_THROW({
-      map.get("device", device).get("baud", baud).get("replay", replay);
+      map.get("device", device).get("baud", baud).get("replay", replay).get("read_period_ms", read_period_ms, 0.0, 50.0);
       ConfigMap g = map.section("gateway");
       load(g, c);
       map.finish();

@@ -36,6 +36,7 @@ struct Options {
   std::string device;
   std::uint32_t baud = 921600;
   std::string replay = "realtime";
+  double read_period_ms = 5.0;  // live streams: one read batch per period (the estimator's 200 Hz tick)
 };
 
 // Parser + sample builder + writer, with the health bookkeeping.
@@ -61,7 +62,6 @@ class Pipeline {
         node_.health().drop("writer_refused");
       }
     });
-    sync_parser_counters();
   }
   void feed(std::span<const std::uint8_t> bytes, std::optional<std::int64_t> arrival_ns) {
     feed(bytes, arrival_ns, [](const ImuSample&) {});
@@ -69,7 +69,7 @@ class Pipeline {
   std::uint64_t published() const { return writer_.written(); }
   const mavlink::Parser& parser() const { return parser_; }
 
- private:
+  // Parser counters that grew since the last call -> health (once per batch or chunk).
   void sync_parser_counters() {
     const auto& s = parser_.stats();
     const std::pair<const char*, std::uint64_t> now[] = {
@@ -84,6 +84,8 @@ class Pipeline {
     last_gap = s.sequence_gaps;
   }
 
+ private:
+
   dds::Node& node_;
   mavlink::Parser parser_;
   SampleBuilder builder_;
@@ -91,22 +93,31 @@ class Pipeline {
   std::map<std::string, std::uint64_t> last_;
 };
 
-int run_stream(const io::DeviceUrl& url, Pipeline& pipeline) {
+// Reads in batches: after one wake-up it takes everything queued, hands it on, then sleeps until
+// `read_period_ms` after that wake-up so the next batch accumulates (1 kHz datagrams -> one
+// wake-up per period instead of one per datagram; arrival times are the kernel's, per datagram).
+int run_stream(const io::DeviceUrl& url, double read_period_ms, Pipeline& pipeline) {
   std::string error;
   auto source = open_stream(url, &error);
   if (!source) throw cli::UsageError(url.original + ": " + error);
-  spdlog::info("reading {}", source->describe());
-  std::vector<std::uint8_t> buf(65536);
+  spdlog::info("reading {} (batches every {} ms)", source->describe(), read_period_ms);
+  std::vector<std::uint8_t> buf(256 * 1024);
+  std::vector<Chunk> chunks;
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(read_period_ms * 1e6));
   std::int64_t last_poll = 0;
   while (!shutdown::requested()) {
-    const auto r = source->read(buf, 100);
-    const std::int64_t now = host_now_ns();
-    if (r.ok()) pipeline.feed(std::span<const std::uint8_t>(buf.data(), r.count), now);
+    chunks.clear();
+    const auto r = source->read_batch(buf, 100, chunks);
+    const auto woke = std::chrono::steady_clock::now();
+    for (const Chunk& c : chunks) pipeline.feed(std::span<const std::uint8_t>(buf.data() + c.offset, c.size), c.arrival_ns);
+    pipeline.sync_parser_counters();
     if (r.status == io::IoStatus::Error) spdlog::warn("{}: {}", source->describe(), r.message);
+    const std::int64_t now = host_now_ns();
     if (now - last_poll > 100 * kNsPerMs) {
       source->poll(now);
       last_poll = now;
     }
+    if (r.ok() && period.count() > 0) std::this_thread::sleep_until(woke + period);
   }
   return cli::kExitOk;
 }
@@ -140,6 +151,7 @@ int run_file(const std::string& path, bool realtime, Pipeline& pipeline) {
       const std::int64_t stamp = static_cast<std::int64_t>(rec->utc_us) * kNsPerUs;
       if (realtime) wait_until(stamp);
       pipeline.feed(rec->frame, realtime ? host_now_ns() : stamp);
+      pipeline.sync_parser_counters();
     }
     if (reader.bytes_skipped()) spdlog::warn("{}: {} bytes between records skipped", path, reader.bytes_skipped());
   } else {
@@ -150,11 +162,12 @@ int run_file(const std::string& path, bool realtime, Pipeline& pipeline) {
                                                        static_cast<std::size_t>(in.gcount()));
       if (!realtime) {
         pipeline.feed(bytes, std::nullopt);
-        continue;
+      } else {
+        pipeline.feed(bytes, std::nullopt, [&](const ImuSample& s) {
+          wait_until(static_cast<std::int64_t>(s.device_time_us) * kNsPerUs);
+        });
       }
-      pipeline.feed(bytes, std::nullopt, [&](const ImuSample& s) {
-        wait_until(static_cast<std::int64_t>(s.device_time_us) * kNsPerUs);
-      });
+      pipeline.sync_parser_counters();
     }
   }
   const auto& st = pipeline.parser().stats();
@@ -169,7 +182,7 @@ int run(int argc, char** argv) {
   if (const auto path = cli::find_config_path(argc, argv)) {
     ConfigMap map = ConfigMap::load_file(*path);
     map.get("device", o.device).get("baud", o.baud, 50u, 20'000'000u);
-    map.get("replay", o.replay);
+    map.get("replay", o.replay).get("read_period_ms", o.read_period_ms, 0.0, 50.0);
     ConfigMap g = map.section("gateway");
     load(g, o.gateway);
     map.finish();
@@ -181,6 +194,10 @@ int run(int argc, char** argv) {
   app.add_option("--replay", o.replay, "files: realtime (original timing) or fast")
       ->check(CLI::IsMember({"realtime", "fast"}))
       ->capture_default_str();
+  app.add_option("--read-period-ms", o.read_period_ms,
+                 "live streams: read what arrived once per period, ms (0: on every arrival; adds up to this latency)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 50.0));
   double range_dps = o.gateway.gyro_range_rad_s * 180.0 / 3.141592653589793;
   app.add_option("--gyro-range-dps", range_dps, "gyro full-scale range, deg/s")->capture_default_str();
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
@@ -193,7 +210,7 @@ int run(int argc, char** argv) {
   dds::Node node("imu-gateway", o.common);
   Pipeline pipeline(node, o.gateway);
   if (url->kind == io::DeviceUrl::Kind::File) return run_file(url->path, o.replay == "realtime", pipeline);
-  return run_stream(*url, pipeline);
+  return run_stream(*url, o.read_period_ms, pipeline);
 }
 
 }  // namespace

@@ -47,8 +47,15 @@ class SerialSource final : public ByteSource {
 class UdpSource final : public ByteSource {
  public:
   UdpSource(io::UdpSocket socket, std::string what, bool send_heartbeats)
-      : socket_(std::move(socket)), what_(std::move(what)), heartbeats_(send_heartbeats) {}
+      : socket_(std::move(socket)), what_(std::move(what)), heartbeats_(send_heartbeats) {
+    if (!enable_receive_timestamps(socket_.fd())) spdlog::warn("{}: no kernel receive times; arrival = read time", what_);
+  }
   io::IoResult read(std::span<std::uint8_t> buf, int timeout_ms) override { return socket_.receive(buf, timeout_ms); }
+  // Batches bypass UdpSocket::receive, so the last sender is not remembered: only the udpout://
+  // (connected) source sends, and it never needs it.
+  io::IoResult read_batch(std::span<std::uint8_t> buf, int timeout_ms, std::vector<Chunk>& chunks) override {
+    return receive_batch(socket_.fd(), buf, timeout_ms, chunks);
+  }
   void poll(std::int64_t now_ns) override {
     if (!heartbeats_ || now_ns - last_heartbeat_ns_ < kNsPerSec) return;
     last_heartbeat_ns_ = now_ns;
@@ -69,6 +76,12 @@ class UdpSource final : public ByteSource {
 };
 
 }  // namespace
+
+io::IoResult ByteSource::read_batch(std::span<std::uint8_t> buf, int timeout_ms, std::vector<Chunk>& chunks) {
+  auto r = read(buf, timeout_ms);
+  if (r.ok()) chunks.push_back({0, r.count, host_now_ns()});
+  return r;
+}
 
 std::unique_ptr<ByteSource> open_stream(const io::DeviceUrl& url, std::string* error) {
   switch (url.kind) {

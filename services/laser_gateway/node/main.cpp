@@ -34,6 +34,7 @@ struct Options {
   std::string scan_mode;
   std::string input;
   std::string output;
+  double read_pause_ms = 5.0;  // bytes accumulate this long between reads (fewer wake-ups)
 };
 
 // Core counters are cumulative; HealthCounters counts increments.
@@ -84,7 +85,7 @@ int run_live(const Options& o) {
   dds::Node node("laser-gateway", o.common);
   dds::Writer<msg::RangeBatch> writer(node.participant(), topics::kLaser);
   LaserGateway gateway(config);
-  GatewayLink link(gateway, url->path, config.baud, o.gateway.reconnect_interval_s);
+  GatewayLink link(gateway, url->path, config.baud, o.gateway.reconnect_interval_s, o.read_pause_ms * 1e-3);
   HealthSync sync;
   spdlog::info("device {} at {} baud, {} scan, {} samples/s, batches of {}", url->path, config.baud,
                scan_mode_name(o.gateway.client.scan_mode), o.gateway.stamper.sample_rate_hz,
@@ -179,6 +180,10 @@ int run(int argc, char** argv) {
   app.add_option("--sample-rate-hz", g.stamper.sample_rate_hz, "device samples/s (0: ask the device)")
       ->capture_default_str();
   app.add_option("--batch-samples", g.stamper.batch_samples, "samples per RangeBatch")->capture_default_str();
+  app.add_option("--read-pause-ms", o.read_pause_ms,
+                 "let bytes accumulate this long between reads, ms (fewer wake-ups; sample times come from the index)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 20.0));
   app.add_option("--input", o.input, "offline: decode a recorded device byte stream instead of a device");
   app.add_option("--output", o.output, "offline: CSV output (default stdout)");
   if (auto rc = cli::parse(app, argc, argv)) return *rc;

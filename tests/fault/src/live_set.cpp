@@ -26,8 +26,11 @@ std::uint16_t free_udp_port() {
   return probe->local_port();
 }
 
-std::string service_block(const std::string& name, const std::string& exe, const std::string& args,
-                          const std::string& extra) {
+std::string service_block(const std::string& name, const std::string& exe, std::string args,
+                          const std::string& extra, const SetOptions& o) {
+  if (auto it = o.service_args.find(name); it != o.service_args.end()) {
+    for (const auto& a : it->second) args += (args.empty() ? "\"" : ", \"") + a + "\"";
+  }
   return "  " + name + ":\n    executable: " + exe + "\n    args: [" + args + "]\n" + extra;
 }
 
@@ -53,11 +56,11 @@ LiveSet::LiveSet(const SetOptions& o) {
   if (o.record) {
     std::string args = "-o, \"" + o.record_path + "\"";
     for (const auto& a : o.record_args) args += ", \"" + a + "\"";
-    set += service_block("recorder", "flydar-record", args, "    restart: never\n    ready_s: 1\n");
+    set += service_block("recorder", "flydar-record", args, "    restart: never\n    ready_s: 1\n", o);
   }
-  set += service_block("imu-gateway", "flydar-imu-gateway", "--device, \"udp://127.0.0.1:" + port + "\"", policy);
-  set += service_block("rate-estimator", "flydar-rate-estimator", "", policy);
-  set += service_block("scan-assembler", "flydar-scan-assembler", "", policy);
+  set += service_block("imu-gateway", "flydar-imu-gateway", "--device, \"udp://127.0.0.1:" + port + "\"", policy, o);
+  set += service_block("rate-estimator", "flydar-rate-estimator", "", policy, o);
+  set += service_block("scan-assembler", "flydar-scan-assembler", "", policy, o);
   std::string sim_extra;
   for (const auto& a : o.sim_args) sim_extra += ", \"" + a + "\"";
   set += service_block("sim", "flydar-sim",
@@ -65,17 +68,17 @@ LiveSet::LiveSet(const SetOptions& o) {
                            "\", --laser, pty, --laser-link, \"" + laser_link + "\"" + sim_extra,
                        std::string("    after: [imu-gateway, rate-estimator, scan-assembler") +
                            (o.record ? ", recorder" : "") + "]\n    restart: never\n    ready_s: 1\n" +
-                           "    stop_set_on_exit: true\n");
+                           "    stop_set_on_exit: true\n", o);
   set += service_block("laser-gateway", "flydar-laser-gateway", "--device, \"serial://" + laser_link + ":256000\"",
-                       "    after: [sim]\n" + policy);
+                       "    after: [sim]\n" + policy, o);
   {
     std::ofstream f(o.dir + "/set.yaml");
     f << set;
   }
+  std::map<std::string, std::string> env{{"FLYDAR_DDS_DOMAIN", std::to_string(o.domain)}, {"FLYDAR_LOG_LEVEL", "warn"}};
+  for (const auto& [k, v] : o.env) env[k] = v;
   launcher_ = std::make_unique<ChildProcess>(
-      bin_path("flydar-launch"), std::vector<std::string>{o.dir + "/set.yaml", "--log-dir", log_dir_},
-      std::map<std::string, std::string>{{"FLYDAR_DDS_DOMAIN", std::to_string(o.domain)},
-                                         {"FLYDAR_LOG_LEVEL", "warn"}});
+      bin_path("flydar-launch"), std::vector<std::string>{o.dir + "/set.yaml", "--log-dir", log_dir_}, env);
 }
 
 LiveSet::~LiveSet() {

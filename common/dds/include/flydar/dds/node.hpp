@@ -7,6 +7,7 @@
 //   node.health().in(); ...
 //   while (!flydar::shutdown::wait_for(100ms)) {}
 //   // readers/writers go out of scope before node (declare node first)
+#include <condition_variable>
 #include <memory>
 #include <string>
 #include <thread>
@@ -33,7 +34,9 @@ class HealthPublisher {
   HealthCounters& counters_;
   double period_s_;
   std::int64_t start_ns_;
-  std::atomic<bool> stop_{false};
+  bool stop_ = false;  // under stop_mutex_; the thread sleeps a whole period on stop_cv_
+  std::mutex stop_mutex_;
+  std::condition_variable stop_cv_;
   std::thread thread_;
   std::mutex mutex_;
   double last_cpu_s_ = 0.0;

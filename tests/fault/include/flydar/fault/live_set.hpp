@@ -31,6 +31,9 @@ struct SetOptions {
   std::vector<std::string> record_args;  // extra recorder arguments
   std::string restart = "always";        // restart policy of the onboard services
   std::vector<std::string> sim_args;     // extra simulator arguments (e.g. --laser-unplug-at 8)
+  // Extra arguments per onboard service (e.g. {"imu-gateway", {"--read-period-ms", "0"}}).
+  std::map<std::string, std::vector<std::string>> service_args;
+  std::map<std::string, std::string> env;  // extra environment of the launcher and every service
 };
 
 class LiveSet {

@@ -1,0 +1,95 @@
+// Batched UDP receive: every queued datagram in one call, intact and in order, with the kernel's
+// receive time rather than the read time; limits on count and buffer space hold.
+#include "udp_batch.hpp"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "flydar/common/io/udp.hpp"
+#include "flydar/common/time.hpp"
+
+namespace flydar::imu {
+namespace {
+
+struct Link {
+  io::UdpSocket rx = *io::UdpSocket::bind({"127.0.0.1", 0});
+  io::UdpSocket tx = *io::UdpSocket::bind({"127.0.0.1", 0});
+  Link() { EXPECT_TRUE(tx.connect({"127.0.0.1", rx.local_port()})); }
+  void send(std::size_t size, std::uint8_t tag) {
+    std::vector<std::uint8_t> d(size, tag);
+    ASSERT_TRUE(tx.send(d).ok());
+  }
+};
+
+TEST(UdpBatch, TakesEveryQueuedDatagramWithItsKernelReceiveTime) {
+  Link link;
+  ASSERT_TRUE(enable_receive_timestamps(link.rx.fd()));
+  for (std::uint8_t i = 0; i < 20; ++i) link.send(10u + i, i);
+  const std::int64_t sent = host_now_ns();
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  const std::int64_t before_read = host_now_ns();
+
+  std::vector<std::uint8_t> buf(256 * 1024);
+  std::vector<Chunk> chunks;
+  const auto r = receive_batch(link.rx.fd(), buf, 100, chunks);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.count, 20u);
+  ASSERT_EQ(chunks.size(), 20u);
+  std::size_t offset = 0;
+  for (std::size_t i = 0; i < chunks.size(); ++i) {
+    EXPECT_EQ(chunks[i].offset, offset);
+    EXPECT_EQ(chunks[i].size, 10 + i);
+    EXPECT_EQ(buf[chunks[i].offset], i);
+    EXPECT_EQ(buf[chunks[i].offset + chunks[i].size - 1], i);
+    offset += chunks[i].size;
+    if (i > 0) {
+      EXPECT_GE(chunks[i].arrival_ns, chunks[i - 1].arrival_ns);
+    }
+    // Loopback stamps in the send call: before `sent`, well before the read 30 ms later.
+    EXPECT_LE(chunks[i].arrival_ns, sent + 1'000'000) << i;
+    EXPECT_LT(chunks[i].arrival_ns, before_read) << i;
+    EXPECT_GT(chunks[i].arrival_ns, sent - kNsPerSec) << i;
+  }
+  chunks.clear();
+  EXPECT_EQ(receive_batch(link.rx.fd(), buf, 10, chunks).status, io::IoStatus::Timeout);
+  EXPECT_TRUE(chunks.empty());
+}
+
+TEST(UdpBatch, WithoutTimestampsArrivalIsTheReadTime) {
+  Link link;
+  link.send(8, 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const std::int64_t before = host_now_ns();
+  std::vector<std::uint8_t> buf(1024);
+  std::vector<Chunk> chunks;
+  ASSERT_TRUE(receive_batch(link.rx.fd(), buf, 100, chunks).ok());
+  ASSERT_EQ(chunks.size(), 1u);
+  EXPECT_GE(chunks[0].arrival_ns, before);
+}
+
+TEST(UdpBatch, StopsAtTheDatagramLimitAndWhenTheBufferIsFull) {
+  Link link;
+  for (std::uint8_t i = 0; i < 5; ++i) link.send(40, i);
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::vector<std::uint8_t> big(256 * 1024);
+  std::vector<Chunk> chunks;
+  auto r = receive_batch(link.rx.fd(), big, 100, chunks, 2);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.count, 2u);
+  // A buffer smaller than a largest datagram takes one datagram per call (never a truncated one).
+  std::vector<std::uint8_t> small(100);
+  chunks.clear();
+  r = receive_batch(link.rx.fd(), small, 100, chunks);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.count, 1u);
+  EXPECT_EQ(small[0], 2);
+  chunks.clear();
+  r = receive_batch(link.rx.fd(), big, 100, chunks);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.count, 2u);
+  EXPECT_EQ(big[chunks[1].offset], 4);
+}
+
+}  // namespace
+}  // namespace flydar::imu
