@@ -8,6 +8,11 @@
 #   sanitize  an ASan + UBSan build (build-asan/) of the parsers' and cores' test
 #             binaries (FLYDAR_SANITIZE_TESTS; list below), run one after the other
 #   fuzz      tools/fuzz.sh: every libFuzzer target for FLYDAR_FUZZ_SECONDS (default 15) each
+#   tsan      optional (not in the default list: its build alone takes longer than CI allows): a
+#             ThreadSanitizer build (build-tsan/) of the multi-threaded tests (FLYDAR_TSAN_TESTS;
+#             list below), run one after the other; every process they start is built with TSan
+#             too and its reports land in build-tsan/tsan/; any report fails the stage.
+#             Suppressions (tools/sanitizer/tsan.supp) cover Fast DDS internals only.
 # A failing stage fails the run; the later stages still run and a summary lists them all.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -25,6 +30,11 @@ jobs="$(nproc)"
 sanitize_tests_default="test-common test-mcap test-fuzz-corpus test-imu_gateway_core test-laser_gateway_core
   test-rate_estimator_core test-scan_assembler_core test-slam-carmen test-launch_core test-fault-clock
   test-security-tree"
+
+# The ThreadSanitizer stage: DDS wrappers (listener threads, health publisher), the laser link, the
+# launcher's supervisor and the rate chain (flydar-sim -> flydar-imu-gateway -> flydar-rate-estimator
+# over DDS, every process TSan-built).
+tsan_tests_default="test-dds test-imu_gateway_node test-laser_gateway_node test-launch_supervisor test-rate_chain"
 
 prepare_host() {
   if [ "$(id -u)" -eq 0 ]; then
@@ -76,6 +86,19 @@ stage_sanitize() {
     sanitized_build "${FLYDAR_ASAN_BUILD_DIR:-$here/build-asan}" address,undefined \
       ${FLYDAR_SANITIZE_TESTS:-$sanitize_tests_default}
 }
+stage_tsan() {
+  "$here/tools/setup.sh" --no-build >/dev/null || return 1
+  local dir="${FLYDAR_TSAN_BUILD_DIR:-$here/build-tsan}"
+  rm -rf "$dir/tsan" && mkdir -p "$dir/tsan"
+  # log_path: each process (children too) writes tsan/report.<pid> only when it finds something.
+  TSAN_OPTIONS="suppressions=$here/tools/sanitizer/tsan.supp:log_path=$dir/tsan/report:second_deadlock_stack=1:${TSAN_OPTIONS:-}" \
+    sanitized_build "$dir" thread ${FLYDAR_TSAN_TESTS:-$tsan_tests_default} || return 1
+  if compgen -G "$dir/tsan/report*" >/dev/null; then
+    echo "  FAIL  ThreadSanitizer reports:"; ls "$dir"/tsan/report* | sed 's/^/        /'
+    head -40 "$dir"/tsan/report* | sed 's/^/        /'
+    return 1
+  fi
+}
 stage_fuzz() {
   "$here/tools/setup.sh" --no-build >/dev/null || return 1
   "$here/tools/fuzz.sh" --seconds "${FLYDAR_FUZZ_SECONDS:-15}" --jobs "$jobs"
@@ -86,8 +109,8 @@ status=0
 IFS=',' read -r -a stage_list <<<"$stages"
 for s in "${stage_list[@]}"; do
   case "$s" in
-    main|sanitize|fuzz) ;;
-    *) echo "test.sh: unknown stage '$s' (main, sanitize, fuzz)" >&2; exit 2 ;;
+    main|sanitize|fuzz|tsan) ;;
+    *) echo "test.sh: unknown stage '$s' (main, sanitize, fuzz, tsan)" >&2; exit 2 ;;
   esac
   echo "==== stage $s ===="
   start=$(date +%s)
