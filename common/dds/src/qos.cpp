@@ -1,5 +1,6 @@
 #include "flydar/dds/qos.hpp"
 
+#include <cstdlib>
 #include <string>
 
 #include "flydar/dds/topics.hpp"
@@ -12,6 +13,14 @@ using topics::QosFamily;
 
 namespace {
 constexpr int kHealthInstances = 64;
+constexpr double kStreamHeartbeatPeriod_s = 0.1;
+
+// FLYDAR_DDS_PIGGYBACK_HEARTBEATS=1 restores Fast DDS's own heartbeat scheme on Stream writers
+// (bench-soak --compare runs its reference set so, to measure the difference side by side).
+bool legacy_heartbeats() {
+  const char* env = std::getenv("FLYDAR_DDS_PIGGYBACK_HEARTBEATS");
+  return env && std::string_view(env) == "1";
+}
 
 template <typename Qos>
 void apply_family(Qos& qos, std::string_view topic, const EndpointOptions& options) {
@@ -56,7 +65,15 @@ DataWriterQos writer_qos(Publisher* publisher, std::string_view topic, const End
   // Writers never block a flying process for long when a reliable reader is slow: with KEEP_LAST
   // the oldest unacknowledged sample is replaced; max_blocking_time bounds write() otherwise.
   qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 50'000'000);
-  qos.publish_mode().kind = SYNCHRONOUS_PUBLISH_MODE;
+  qos.publish_mode().kind = options.async_publish ? ASYNCHRONOUS_PUBLISH_MODE : SYNCHRONOUS_PUBLISH_MODE;
+  if (topics::family_of(topic) == QosFamily::Stream && !legacy_heartbeats()) {
+    // A KEEP_LAST history is full in steady state, and Fast DDS then piggybacks a HEARTBEAT on
+    // every DATA: every reader schedules an ACKNACK per sample, and the writer walks its whole
+    // history (1 s of samples) for each ACKNACK. Heartbeats on a short period instead: repairs
+    // start within kStreamHeartbeatPeriod_s, ~1/100 of the acknowledgement traffic at 1 kHz.
+    qos.reliable_writer_qos().disable_heartbeat_piggyback = true;
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(kStreamHeartbeatPeriod_s);
+  }
   if (options.heartbeat_period_s > 0) {
     // Readers acknowledge on heartbeats: a short period makes wait_for_acknowledgments() prompt.
     qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(options.heartbeat_period_s);

@@ -42,8 +42,8 @@ struct Options {
 // Parser + sample builder + writer, with the health bookkeeping.
 class Pipeline {
  public:
-  Pipeline(dds::Node& node, const SampleBuilderConfig& config)
-      : node_(node), builder_(config), writer_(node.participant(), topics::kImu) {}
+  Pipeline(dds::Node& node, const SampleBuilderConfig& config, const dds::EndpointOptions& writer_options)
+      : node_(node), builder_(config), writer_(node.participant(), topics::kImu, writer_options) {}
 
   // Bytes that arrived at `arrival_ns` (nullopt: a recording without arrival times).
   // `before_publish` may hold a sample back (replay pacing).
@@ -208,7 +208,9 @@ int run(int argc, char** argv) {
   if (!url) throw cli::UsageError("--device " + o.device + ": " + error);
 
   dds::Node node("imu-gateway", o.common);
-  Pipeline pipeline(node, o.gateway);
+  // Synchronous publishing: asynchronous (a burst in one datagram) was measured no cheaper for the
+  // set (bench-soak --compare: the gateway's extra thread hand-off ate the reader's saving).
+  Pipeline pipeline(node, o.gateway, dds::EndpointOptions{});
   if (url->kind == io::DeviceUrl::Kind::File) return run_file(url->path, o.replay == "realtime", pipeline);
   return run_stream(*url, o.read_period_ms, pipeline);
 }

@@ -5,9 +5,11 @@
 // /proc/<pid>/stat) and peak RSS (VmHWM) at the start and the end of the window, and per topic
 // the messages, samples/s and sequence gaps, and each service's Health drop counters.
 //
-// --compare runs a second, complete set at the same time on its own DDS domain with the services'
-// earlier read settings (IMU gateway: one read per datagram, --read-period-ms 0; laser gateway:
-// 1 ms read pause), so both see the same machine load, and prints their CPU side by side.
+// --compare runs a second, complete set at the same time on its own DDS domain with the earlier
+// settings (IMU gateway: one read per datagram, --read-period-ms 0; laser gateway: 1 ms read
+// pause; DDS Stream writers with Fast DDS's per-sample piggyback heartbeats,
+// FLYDAR_DDS_PIGGYBACK_HEARTBEATS=1), so both see the same machine load, and prints their CPU
+// side by side.
 //
 // Pass (exit 0) when: no sequence gap and no restart on any topic, no service dropped anything,
 // every onboard service's peak RSS <= --max-rss-mb, their CPU together < --max-cpu-percent of one
@@ -79,7 +81,8 @@ struct Run {
 };
 
 std::unique_ptr<Run> start_run(const std::string& name, int domain, const Options& o,
-                               std::map<std::string, std::vector<std::string>> service_args) {
+                               std::map<std::string, std::vector<std::string>> service_args,
+                               std::map<std::string, std::string> env) {
   auto r = std::make_unique<Run>();
   r->name = name;
   r->options.dir = flydar::testing::temp_dir("soak-" + name);
@@ -88,6 +91,7 @@ std::unique_ptr<Run> start_run(const std::string& name, int domain, const Option
   r->options.hover_s = o.warmup_s + o.duration_s + 3.0;
   r->options.restart = "never";  // a crash must show, not be papered over
   r->options.service_args = std::move(service_args);
+  r->options.env = std::move(env);
   r->monitor = std::make_unique<fault::TopicMonitor>(domain, !o.deployed_load);
   r->set = std::make_unique<fault::LiveSet>(r->options);
   std::fprintf(stderr, "soak: %s set in %s (DDS domain %d)\n", name.c_str(), r->options.dir.c_str(), domain);
@@ -193,10 +197,11 @@ void print_comparison(Run& ref, Run& cur) {
 
 int run(const Options& o) {
   std::vector<std::unique_ptr<Run>> runs;
-  runs.push_back(start_run("current", flydar::testing::unique_domain(), o, {}));
+  runs.push_back(start_run("current", flydar::testing::unique_domain(), o, {}, {}));
   if (o.compare) {
     runs.push_back(start_run("reference", claim_extra_domain(), o,
-                             {{"imu-gateway", {"--read-period-ms", "0"}}, {"laser-gateway", {"--read-pause-ms", "1"}}}));
+                             {{"imu-gateway", {"--read-period-ms", "0"}}, {"laser-gateway", {"--read-pause-ms", "1"}}},
+                             {{"FLYDAR_DDS_PIGGYBACK_HEARTBEATS", "1"}}));
   }
   for (auto& r : runs) {
     if (!wait_running(*r, o)) return 1;

@@ -14,7 +14,10 @@ struct EndpointOptions {
   int depth = 0;             // history depth; 0 = the topic's default
   bool best_effort = false;  // e.g. a ground reader over a lossy radio link
   bool from_profile = true;  // look for an XML profile named after the topic
-  double heartbeat_period_s = 0.0;  // writers: reliable heartbeat period, s; 0 = Fast DDS default (3 s)
+  // Writers: Fast DDS's publisher thread sends instead of write(); samples written in a burst
+  // then leave in one datagram per reader (one wake-up at each reader instead of one per sample).
+  bool async_publish = false;
+  double heartbeat_period_s = 0.0;  // writers: reliable heartbeat period, s; 0 = the default (Stream 0.1 s, others 3 s)
 };
 
 eprosima::fastdds::dds::DataWriterQos writer_qos(eprosima::fastdds::dds::Publisher* publisher, std::string_view topic,
