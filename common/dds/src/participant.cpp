@@ -74,6 +74,14 @@ Participant::Participant(const ParticipantOptions& options) : name_(options.name
     qos.transport().user_transports.push_back(udp);
     qos.transport().send_socket_buffer_size = 4 << 20;
     qos.transport().listen_socket_buffer_size = 4 << 20;
+    // Discovery of a restarted process: the running participants learn of it from its initial
+    // announcements, but it learns of them only from their periodic ones (Fast DDS default every
+    // 3 s), which dominated kill -9 recovery (test-fault-kill). Announce every 0.5 s (tiny
+    // multicast messages) and send the initial burst faster; the lease stays at its default.
+    auto& discovery = qos.wire_protocol().builtin.discovery_config;
+    discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(0, 500'000'000);
+    discovery.initial_announcements.count = 10;
+    discovery.initial_announcements.period = eprosima::fastrtps::Duration_t(0, 50'000'000);
   }
   domain_ = options.domain >= 0 ? options.domain : default_domain();
   participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(domain_), qos);
