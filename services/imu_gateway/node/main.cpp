@@ -5,6 +5,9 @@
 //   flydar-imu-gateway --device serial:///dev/ttyACM0:921600
 //   flydar-imu-gateway --device flight.tlog [--replay fast]   a QGroundControl log or raw capture
 //
+// Live streams are read in batches: every --read-period-ms (default 5) the gateway takes all queued
+// datagrams or bytes at once (UDP: each with its kernel receive time), one wake-up per period.
+//
 // Publishes ImuSample on flydar/imu; health (frames in, samples out, rejections by reason, link
 // sequence gaps as drops, latency) on flydar/health.
 #include <chrono>
