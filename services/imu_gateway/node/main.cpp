@@ -121,6 +121,9 @@ int run_stream(const io::DeviceUrl& url, double read_period_ms, Pipeline& pipeli
       last_poll = now;
     }
     if (r.ok() && period.count() > 0) std::this_thread::sleep_until(woke + period);
+    // A closed serial port or a failing socket returns at once: wait for poll() to reopen it
+    // instead of spinning (and logging) at full speed.
+    if (r.status == io::IoStatus::Closed || r.status == io::IoStatus::Error) std::this_thread::sleep_for(100ms);
   }
   return cli::kExitOk;
 }

@@ -46,6 +46,8 @@ void GatewayLink::step(int wait_ms) {
     try_open(now);
     if (!port_) {
       gateway_.poll(now);
+      // No descriptor to wait on: sleep out the wait instead of spinning until the next attempt.
+      if (wait_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(wait_ms));
       return;
     }
   }
