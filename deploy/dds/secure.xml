@@ -42,7 +42,13 @@
           <discovery_config>
             <discoveryProtocol>SIMPLE</discoveryProtocol>
             <leaseDuration><sec>10</sec></leaseDuration>
-            <leaseAnnouncement><sec>3</sec></leaseAnnouncement>
+            <!-- A restarted service finds the running set within ~1 s (Fast DDS default: 3 s
+                 announcements, 5 initial ones 100 ms apart): one small message a second. -->
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>10</count>
+              <period><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
           </discovery_config>
         </builtin>
         <propertiesPolicy>

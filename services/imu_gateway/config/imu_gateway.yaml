@@ -2,6 +2,7 @@
 device: udp://:14550        # udp://[host]:port | udpout://host:port | serial:///dev/ttyACM0:921600 | FILE.tlog
 baud: 921600                # serial, when the URL has none
 replay: realtime            # files: realtime (original timing) | fast
+read_period_ms: 5           # live streams: drain the queued datagrams once per period (0: wake per datagram)
 
 gateway:
   gyro_range_dps: 2000      # the IMU's full scale (PX4 configures +-2000 deg/s)
