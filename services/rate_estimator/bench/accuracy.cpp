@@ -2,6 +2,10 @@
 // truth and against the Cramér-Rao bound, plus a sweep of magnetometer rate and noise.
 //
 //   bench-rate-accuracy [--synthetic] [--seeds N] [--write DIR] [--no-sweep] [--transport-ms MS]
+//                       [--link-latency-ms MS]
+//
+// The estimator is told how the simulator's gyro averages (own.gyro_sample_hz = its raw rate), as
+// a user configures it for the autopilot, unless the --config YAML sets it.
 //
 // --write DIR leaves imu.csv, rate.csv (truth) and est_<method>.csv per scenario in DIR/<scenario>/
 // for flydar-eval-rate (the figures).
@@ -34,6 +38,7 @@ struct Run {
 };
 
 RateEstimatorConfig g_config;
+bool g_gyro_sample_hz_configured = false;
 
 // The variants measured: the paper's EKF, the project's estimator, and the project's estimator
 // without the accelerometer (magnetometer + gyro only: the like-for-like comparison with the
@@ -45,6 +50,7 @@ Run run(Variant v, const bench::Scenario& s, bool keep_outputs) {
   RateEstimatorConfig c = g_config;
   c.method = v == Variant::Paper ? Method::Paper : Method::Own;
   if (v == Variant::OwnMag) c.own.use_centripetal = false;
+  if (!g_gyro_sample_hz_configured) c.own.gyro_sample_hz = s.gyro_sample_hz;
   auto est = make_estimator(c);
   TickDriver d(*est, c.tick_hz);
   Run r;
@@ -107,11 +113,17 @@ int main(int argc, char** argv) {
   app.add_option("--transport-ms", transport_ms, "simulator: autopilot -> gateway latency, stays in the stamps")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  double link_ms = 0.0;
+  app.add_option("--link-latency-ms", link_ms,
+                 "the gateway's configured link latency (clock.min_latency_s), subtracted from arrivals")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   CLI11_PARSE(app, argc, argv);
   if (!config_path.empty()) {
     ConfigMap map = ConfigMap::load_file(config_path);
     load(map, g_config);
     map.finish();
+    g_gyro_sample_hz_configured = ConfigMap::load_file(config_path).section("own").has("gyro_sample_hz");
   }
   synthetic = synthetic || !bench::have_simulator();
 
@@ -123,6 +135,7 @@ int main(int argc, char** argv) {
 
   std::printf("## Accuracy (%s, %d seed%s; medians over seeds; transport %.1f ms)\n\n",
               synthetic ? "synthetic look-alikes" : "simulator", seeds, seeds > 1 ? "s" : "", transport_ms);
+  if (link_ms > 0) std::printf("(gateway configured with a %.2f ms link latency)\n\n", link_ms);
   std::printf("| scenario | method | RMS rate error (Hz) | max (Hz) | steady RMS (Hz) | steady std (Hz) | CRB 1 s (Hz) |"
               " std / CRB | settling to 1%% (s) | heading RMS (deg) | heading mean (deg) | tracking |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -135,6 +148,7 @@ int main(int argc, char** argv) {
       so.seed = static_cast<std::uint64_t>(seed);
       so.synthetic = synthetic;
       so.transport_s = transport_ms * 1e-3;
+      so.link_latency_s = link_ms * 1e-3;
       bench::Scenario s;
       try {
         s = bench::make_scenario(name, so);
@@ -189,6 +203,7 @@ int main(int argc, char** argv) {
       so.noise_scale = k;
       so.synthetic = synthetic;
       so.transport_s = transport_ms * 1e-3;
+      so.link_latency_s = link_ms * 1e-3;
       const auto s = bench::make_scenario("rig", so);
       const auto mp = eval::compute_metrics(run(Variant::Paper, s, false).series, s.truth, scored(s));
       const auto mo = eval::compute_metrics(run(Variant::Own, s, false).series, s.truth, scored(s));

@@ -97,7 +97,9 @@ Scenario simulated(const std::string& name, const ScenarioOptions& o) {
   // clock mapper maps the device clock onto the least-delayed arrivals, so it stays in the stamps).
   sim::mavlink::Framer framer(2, 1, 1);
   mavlink::Parser parser;
-  imu::SampleBuilder builder;
+  imu::SampleBuilderConfig gateway;
+  gateway.clock.min_latency_s = o.link_latency_s;
+  imu::SampleBuilder builder(gateway);
   Scenario s;
   s.name = name;
   s.source = "simulator";
@@ -120,6 +122,7 @@ Scenario simulated(const std::string& name, const ScenarioOptions& o) {
   s.mag_noise_g = cfg.mag.noise_gauss;
   s.mag_hz = cfg.mag.sample_rate_hz;
   s.gyro_limit_hz = cfg.gyro.range_dps / 360.0;
+  s.gyro_sample_hz = cfg.gyro.raw_rate_hz;
   return s;
 }
 #endif

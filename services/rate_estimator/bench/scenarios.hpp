@@ -16,6 +16,7 @@ struct ScenarioOptions {
   std::uint64_t seed = 1;
   bool synthetic = false;   // force the synthetic look-alike even with the simulator
   double transport_s = 1e-3;  // simulator: autopilot -> gateway latency (the clock mapper cannot see it)
+  double link_latency_s = 0;  // the gateway's configured link latency (clock.min_latency_s)
 };
 
 struct Scenario {
@@ -25,6 +26,7 @@ struct Scenario {
   eval::TruthSeries truth;
   double mag_amplitude_g = 0, mag_noise_g = 0, mag_hz = 0;  // for the bound
   double gyro_limit_hz = 0;
+  double gyro_sample_hz = 0;          // point samples averaged into each IMU gyro value (0: continuous)
 };
 
 bool have_simulator();

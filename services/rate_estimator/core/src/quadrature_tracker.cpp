@@ -122,11 +122,12 @@ double QuadratureTracker::update(double innovation, const double h[kN], double r
   }
   const double nis = innovation * innovation / s;
   if (nis > config_.gate_sigma * config_.gate_sigma) return nis;
-  // Gain; the timing offset d is a "consider" parameter in every update (its uncertainty is in s,
-  // it is never corrected, its cross-covariances are: P' = P - K v' - v K' + K s K', v = P h');
+  // Gain; the timing offset d is corrected only while correct_timing_ (estimate_timing, the rate
+  // not changing violently); otherwise it is a "consider" parameter (its uncertainty is in s, it
+  // is not corrected, its cross-covariances are: P' = P - K v' - v K' + K s K', v = P h');
   // `frozen` may name one more.
   double k[kN];
-  for (int i = 0; i < kN; ++i) k[i] = (i == frozen || i == kD) ? 0.0 : ph[i] / s;
+  for (int i = 0; i < kN; ++i) k[i] = (i == frozen || (i == kD && !correct_timing_)) ? 0.0 : ph[i] / s;
   for (int i = 0; i < kN; ++i) x_[i] += k[i] * innovation;
   for (int i = 0; i < kN; ++i) {
     for (int j = i; j < kN; ++j) p_[i][j] = p_[j][i] = p_[i][j] - k[i] * ph[j] - ph[i] * k[j] + k[i] * k[j] * s;
@@ -162,6 +163,19 @@ void QuadratureTracker::rebase_phase(double phase, double age, double age_var) {
   timing_generation_ = timing_.generation();
 }
 
+double QuadratureTracker::gyro_lag(double interval) const {
+  if (!config_.gyro_averaged) return 0.0;
+  // The mean of point samples spaced dt, the last at the stamp, is the rate (T - dt) / 2 ago.
+  const double dt = config_.gyro_sample_hz > 0 ? std::min(1.0 / config_.gyro_sample_hz, interval) : 0.0;
+  return 0.5 * (interval - dt);
+}
+
+double QuadratureTracker::gyro_lead() const {
+  // Those means times T add up to the heading half a sample period after the stamps (each point
+  // sample stands for the period around it).
+  return config_.gyro_averaged && config_.gyro_sample_hz > 0 ? 0.5 / config_.gyro_sample_hz : 0.0;
+}
+
 bool QuadratureTracker::gyro_usable(const ImuInput& s) {
   const double range = s.gyro_range_rad_s > 0 ? s.gyro_range_rad_s : config_.gyro_range_rad_s;
   const double limit = range * (1.0 - config_.gyro_margin);
@@ -184,9 +198,9 @@ void QuadratureTracker::update_gyro(double t, double interval) {
     p_[kB][kB] = p_[kW][kW] + config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
     have_bias_ = true;
   }
-  // PX4 reports the gyro averaged over the IMU interval: the rate half an interval ago,
-  // w(t - T/2) = w - (T/2) (c - w) / tau.
-  const double k = config_.gyro_averaged ? 0.5 * interval / config_.rate_time_constant_s : 0.0;
+  // PX4 reports the gyro averaged over the IMU interval: the rate at the centre of the window,
+  // w(t - a) = w - a (c - w) / tau (a = gyro_lag()).
+  const double k = gyro_lag(interval) / config_.rate_time_constant_s;
   double h[kN] = {};
   h[kW] = 1 + k;
   h[kC] = -k;
@@ -252,19 +266,13 @@ void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
   note_innovation(nis, t);
 }
 
-void QuadratureTracker::update_mag(double t, double phase, double mx, double my, const MagTiming::Estimate& when) {
+void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Estimate& when) {
   // The timing model (re)started: its instants may have moved. If this sample no longer fits,
   // take the heading from it (below); otherwise carry on.
   const bool timing_restarted = timing_.generation() != timing_generation_;
   timing_generation_ = timing_.generation();
-  // The timing offset measured against the gyro (timing_calibrator.hpp) is applied to every
-  // sample; d is what remains unknown of it, a "consider" parameter with the calibrator's variance.
-  // (Not while the rate changes violently, a spin-up: second-order errors of the gyro-integrated
-  // heading there would pass for an offset.)
-  const double accel = std::abs(x_[kC] - x_[kW]) / config_.rate_time_constant_s;
-  if (!saturated_ && state_ == State::Tracking && accel < config_.timing_max_rate_change) {
-    calib_.on_mag(t, when.age_s, mx, my, x_[kW], when.range_s, phase_of_);
-  }
+  // The timing offset measured against the gyro (timing_calibrator.hpp, fed in add_screened) is
+  // applied to every sample; d is what remains unknown of it, with the calibrator's variance.
   // As the iron calibration matures (fits 16, 32, 64, ..., then every 1024), earlier runs are
   // re-evaluated with it.
   if (iron_.fits() >= next_refresh_fits_) {
@@ -273,9 +281,10 @@ void QuadratureTracker::update_mag(double t, double phase, double mx, double my,
   }
   const double prior = (when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0) +
                        config_.mag_latency_sd_s * config_.mag_latency_sd_s;
-  if (std::abs(calib_.offset_s() - applied_offset_) > 10e-6) {
-    const double jump = std::abs(x_[kW] * (calib_.offset_s() - applied_offset_));
-    applied_offset_ = calib_.offset_s();
+  const double offset = calib_.offset_s(prior);
+  if (std::abs(offset - applied_offset_) > 10e-6) {
+    const double jump = std::abs(x_[kW] * (offset - applied_offset_));
+    applied_offset_ = offset;
     if (jump > 2.0 * phase_noise_rad()) {
       rebase_phase(phase, when.age_s + applied_offset_, prior);
       count_event("timing_calibrated");
@@ -335,6 +344,10 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   last_imu_t_ = t;
   if (running_) predict(t - t_);
   t_ = t;
+  // The timing offset is learnt from rate changes, but not from violent ones (a spin-up: errors of
+  // the rate model there would pass for an offset).
+  correct_timing_ = config_.estimate_timing && running_ &&
+                    std::abs(x_[kC] - x_[kW]) / config_.rate_time_constant_s < config_.timing_max_rate_change;
 
   gyro_ = s.gyro_z_rad_s;
   const bool usable = gyro_usable(s);
@@ -346,7 +359,10 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
       centripetal_.learn(w, s.accel_x, s.accel_y);
     }
   }
-  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh && running_ && state_ == State::Tracking, phase_of_);
+  // The timing calibrator runs on its own whenever the gyro is trusted, from the first sample:
+  // a spin-up is its best input (the rate changes most), and it comes before the filter locks.
+  // It keeps the raw readings, so the iron fit need not exist yet.
+  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh, phase_of_);
   if (running_ && usable && s.gyro_fresh) update_gyro(t, std::min(interval, 0.1));
   if (running_ && config_.use_centripetal && s.accel_fresh && centripetal_.valid()) {
     const double lim = 0.98 * config_.accel_range_m_s2;
@@ -354,6 +370,10 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   }
 
   if (!s.mag_fresh) return;
+  if (usable && s.gyro_fresh) {
+    calib_.on_mag(t, when.age_s + gyro_lead(), s.mag_x, s.mag_y, gyro_ + (have_bias_ ? x_[kB] : 0.0), when.range_s,
+                  when.shift_s, phase_of_);
+  }
   if (running_ && t - last_mag_t_ > config_.gap_s) lose("mag_gap");
   last_mag_t_ = t;
   if (!running_ || std::abs(x_[kW]) > hz_to_rad_s(config_.min_spin_hz)) iron_.add(s.mag_x, s.mag_y);
@@ -367,7 +387,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
     return;
   }
   radial_var_ += 0.01 * (radial * radial - radial_var_);
-  update_mag(t, phase, s.mag_x, s.mag_y, when);
+  update_mag(t, phase, when);
 }
 
 void QuadratureTracker::acquire(double t, double phase, double age, double age_var) {

@@ -11,6 +11,10 @@ TimingCalibrator::TimingCalibrator(const TimingCalibratorConfig& config) : confi
 
 void TimingCalibrator::reset() { *this = TimingCalibrator(config_); }
 
+double TimingCalibrator::offset_s(double prior_var) const {
+  return total_info_ > 0 ? total_weighted_ / (1.0 / prior_var + total_info_) : 0.0;
+}
+
 double TimingCalibrator::variance_s2(double prior_var) const {
   return total_info_ > 0 ? 1.0 / (1.0 / prior_var + total_info_) : prior_var;
 }
@@ -32,13 +36,18 @@ void TimingCalibrator::on_gyro(double /*t*/, double dt, double w, bool trusted, 
 }
 
 void TimingCalibrator::on_mag(double t, double age, double mx, double my, double w, double model_range,
-                              const PhaseOf& phase_of) {
+                              double model_shift, const PhaseOf& phase_of) {
   if (!in_run_) return;
-  if (run_.empty()) run_range_ = model_range;
-  if (model_range < 0.8 * run_range_) {
+  if (run_.empty()) {
+    run_range_ = model_range;
+    run_shift_ = 0;
+  }
+  run_shift_ += model_shift;
+  if (model_range < 0.8 * run_range_ || std::abs(run_shift_) > config_.max_model_shift_s) {
     run_.clear();  // the sample-instant model changed under this run: start it again
     run_head_ = 0;
     run_range_ = model_range;
+    run_shift_ = 0;
   }
   // Gyro heading at the sample's model instant (the rate over this interval is g_).
   const Sample s{t, age, mx, my, w, heading_ - g_ * age};
@@ -103,12 +112,14 @@ bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t 
 
 void TimingCalibrator::refresh(const PhaseOf& phase_of) {
   info_ = weighted_ = 0;
-  for (const Run& r : closed_) {
+  for (Run& r : closed_) {
     double eps = 0, var = 0;
-    if (run_estimate(r.samples, 0, phase_of, eps, var)) {
-      info_ += 1.0 / var;
-      weighted_ += eps / var;
+    if (run_estimate(r.samples, 0, phase_of, eps, var) && var < r.var) {
+      r.eps = eps;
+      r.var = var;
     }
+    info_ += 1.0 / r.var;
+    weighted_ += r.eps / r.var;
   }
   combine(phase_of);
 }
@@ -123,6 +134,7 @@ void TimingCalibrator::combine(const PhaseOf& phase_of) {
   if (info > 0) {
     offset_ = weighted / info;
     total_info_ = info;
+    total_weighted_ = weighted;
   }
 }
 
@@ -135,6 +147,8 @@ void TimingCalibrator::end_run(const PhaseOf& phase_of) {
     ++runs_used_;
     // Kept (in time order) for re-evaluation with a better iron calibration later.
     Run r;
+    r.eps = eps;
+    r.var = var;
     r.samples.reserve(run_.size());
     for (std::size_t i = 0; i < run_.size(); ++i) r.samples.push_back(run_[(run_head_ + i) % run_.size()]);
     closed_.push_back(std::move(r));

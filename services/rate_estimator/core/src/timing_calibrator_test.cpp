@@ -45,7 +45,7 @@ double run(double error_s, double gyro_bias, double phase_noise, int seed) {
       const double f = age_true / dt;
       const double p = psi_hist[psi_hist.size() - 1] - f * (psi_hist[psi_hist.size() - 1] - psi_hist[psi_hist.size() - 2]);
       const double ph = p + phase_noise * n(rng);
-      cal.on_mag(t, 0.0025, std::cos(ph), -std::sin(ph), w, 0.0, kIdentity);
+      cal.on_mag(t, 0.0025, std::cos(ph), -std::sin(ph), w, 0.0, 0.0, kIdentity);
     }
   }
   cal.on_gyro(40.0, dt, 0, false, kIdentity);  // the run ends
@@ -64,7 +64,7 @@ TEST(TimingCalibrator, AtOneRateItLearnsNothing) {
     const double t = k * 0.005;
     cal.on_gyro(t, 0.005, 30.0, true, kIdentity);
     const double ph = 30.0 * (t - 0.004);
-    if (k % 2 == 0) cal.on_mag(t, 0.0025, std::cos(ph), -std::sin(ph), 30.0, 0.0, kIdentity);
+    if (k % 2 == 0) cal.on_mag(t, 0.0025, std::cos(ph), -std::sin(ph), 30.0, 0.0, 0.0, kIdentity);
   }
   cal.on_gyro(20.0, 0.005, 0, false, kIdentity);
   EXPECT_EQ(cal.runs_used(), 0u);

@@ -22,10 +22,16 @@
 //     sample-instant model (mag_timing.hpp), the grid's jitter as white noise; eps the constant
 //     part that model cannot see (where in the IMU period commensurate clocks put the samples, the
 //     sensor's latency), measured against the gyro whenever the rate changes while the gyro is
-//     trusted (timing_calibrator.hpp); d what is left unknown of eps, carried as a "consider"
-//     parameter (Schmidt-Kalman: its variance enters every update, it is never corrected); phase
+//     trusted (timing_calibrator.hpp: from the first sample on, so that the spin-up, where the
+//     rate changes most and before the filter has locked, counts); d what is left unknown of eps,
+//     carried as a "consider" parameter (Schmidt-Kalman: its variance enters every update, it is
+//     not corrected) or, with estimate_timing, a state (observable through rate changes alone,
+//     weakly in flight: off by default); phase
 //     noise estimated online from the calibrated circle's radial scatter; innovation wrapped;
-//   - gyro z, h = w(t - T/2) - b (PX4 averages it over the IMU interval T), whenever it can be trusted: not clipped, inside its range by a
+//   - gyro z, h = w(t - a) - b, whenever it can be trusted (PX4 averages it over the IMU interval
+//     T: a = T/2 for a continuous mean, (T - dt)/2 for the mean of point samples dt apart,
+//     gyro_sample_hz = 1/dt; such means add up to the heading dt/2 after the stamps, which the
+//     timing calibrator allows for): not clipped, inside its range by a
 //     margin, and consistent with the tracked rate (a reading inside the range while the tracked
 //     rate is beyond it comes from an inverting part, ICM-206xx style: counted "gyro_inverted");
 //     a trusted reading far from the prediction means the rate jumped: the rate's uncertainty is
@@ -61,6 +67,8 @@ struct QuadratureTrackerConfig {
   double gyro_noise_rad_s = 0.005;      // gyro z noise per sample, 1 sigma
   double gyro_bias_prior = 0.02;        // gyro bias before anything is known, rad/s (1 deg/s)
   bool gyro_averaged = true;            // the gyro is the mean over the IMU interval (PX4), not a point
+  double gyro_sample_hz = 0.0;          // averaged: rate of the point samples in that mean; 0 = a continuous
+                                        // mean (PX4's integrator). The simulator averages 1 kHz samples.
   double gyro_bias_walk = 2e-3;         // gyro bias random walk, rad/s/sqrt(s)
   double rate_time_constant_s = 0.5;    // first-order response of the rate to its target
   double target_walk = 0.3;             // steady random walk of the target rate, rad/s/sqrt(s)
@@ -70,7 +78,9 @@ struct QuadratureTrackerConfig {
   double phase_noise_floor_rad = 0.002; // lower bound of the per-sample phase noise
   double timing_walk = 1e-5;            // random walk of the magnetometer timing offset, s/sqrt(s)
   double mag_latency_sd_s = 0.5e-3;     // unknown measurement-to-delivery latency of the magnetometer, 1 sigma
-  double timing_max_rate_change = 5.0;  // rad/s^2: faster rate changes are not used to measure the timing
+  double timing_max_rate_change = 5.0;  // rad/s^2: with estimate_timing, faster rate changes do not correct d
+  bool estimate_timing = false;         // d is a state (observable through rate changes the gyro or the
+                                        // accelerometer sees); false: a consider parameter only
   bool use_centripetal = true;          // use the accelerometer's centripetal acceleration
   double accel_range_m_s2 = 156.9;      // +-16 g: readings near it are not used
   double accel_noise_m_s2 = 0.03;       // lower bound of the centripetal measurement noise
@@ -117,10 +127,12 @@ class QuadratureTracker final : public Estimator {
   void acquire(double t, double phase, double age, double age_var);
   void lose(const char* why);
   bool gyro_usable(const ImuInput& s);
+  double gyro_lag(double interval) const;
+  double gyro_lead() const;
   void note_innovation(double nis, double t);
   void update_gyro(double t, double interval);
   void update_centripetal(const ImuInput& s, double t);
-  void update_mag(double t, double phase, double mx, double my, const MagTiming::Estimate& when);
+  void update_mag(double t, double phase, const MagTiming::Estimate& when);
   void rebase_phase(double phase, double age, double age_var);
 
   QuadratureTrackerConfig config_;
@@ -141,6 +153,7 @@ class QuadratureTracker final : public Estimator {
   double gyro_ = 0;
   std::uint64_t timing_generation_ = 0;
   double applied_offset_ = 0;       // timing offset applied to every magnetometer sample, s
+  bool correct_timing_ = false;     // updates may correct d
 
   bool running_ = false;
   State state_ = State::Initialising;

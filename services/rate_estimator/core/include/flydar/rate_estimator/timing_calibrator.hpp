@@ -12,7 +12,9 @@
 // eps with its variance. Runs are combined by inverse-variance weighting; a run whose rate hardly
 // changed contributes nothing. The raw magnetometer readings of a run are kept, and their phases
 // computed with the latest iron calibration whenever the run is evaluated, so a spin-up that
-// happened while the calibration was still young is still usable. This is the identification of
+// happened while the calibration was still young is still usable; a re-evaluation replaces a run's
+// estimate only if it fits better (the motor's field changes the iron with the throttle: the fit
+// of a later, faster phase of the flight can explain an earlier run worse than its own did). This is the identification of
 // a time offset between two sensors from their motion, as in camera-IMU temporal calibration
 // (e.g. Furgale, Rehder, Siegwart, "Unified temporal and spatial calibration for multi-sensor
 // systems", IROS 2013), reduced to one axis and one unknown.
@@ -28,6 +30,7 @@ struct TimingCalibratorConfig {
   int max_run_samples = 4096;   // magnetometer samples kept per run (the oldest are dropped)
   int evaluate_every = 200;     // magnetometer samples between evaluations of the current run
   int max_kept_runs = 8;        // closed runs kept for re-evaluation
+  double max_model_shift_s = 1e-4;  // the sample-instant model moved its instants this far: run restarts
 };
 
 class TimingCalibrator {
@@ -41,13 +44,20 @@ class TimingCalibrator {
   // w the gyro's mean rate over that interval.
   void on_gyro(double t, double dt, double w, bool trusted, const PhaseOf& phase_of);
   // A raw magnetometer reading at model instant t - age (t: the IMU sample carrying it), with
-  // the tracked rate w. model_range: the sample-instant model's uncertainty; when it narrows the
-  // model's instants move, and a run spanning that starts again.
-  void on_mag(double t, double age, double mx, double my, double w, double model_range, const PhaseOf& phase_of);
+  // the rate w. model_range: the sample-instant model's uncertainty, model_shift how far it moved
+  // its instants since the previous reading (MagTiming::Estimate::shift_s); when it narrows or
+  // moves them by max_model_shift_s net, the instants of the run so far are not those of the model
+  // any more, and the run starts again.
+  void on_mag(double t, double age, double mx, double my, double w, double model_range, double model_shift,
+              const PhaseOf& phase_of);
   // Re-evaluates every kept run with the current iron calibration (call when it has improved).
   void refresh(const PhaseOf& phase_of);
-  // Combined estimate (0 until a run counted) and its variance (prior_var until then).
+  // Combined estimate of the runs alone (0 until a run counted).
   double offset_s() const { return offset_; }
+  // With a zero-mean prior of variance prior_var (what the sample-instant model says): the
+  // posterior mean, so that a short, weak run cannot move the offset further than it deserves.
+  double offset_s(double prior_var) const;
+  // Posterior variance (prior_var until a run counted).
   double variance_s2(double prior_var) const;
   std::uint64_t runs_used() const { return runs_used_; }
   void reset();
@@ -58,6 +68,7 @@ class TimingCalibrator {
   };
   struct Run {
     std::vector<Sample> samples;  // in time order
+    double eps = 0, var = 0;      // its best estimate so far (the iron fit that explains it best)
   };
   void end_run(const PhaseOf& phase_of);
   bool run_estimate(const std::vector<Sample>& run, std::size_t head, const PhaseOf& phase_of, double& eps,
@@ -69,11 +80,13 @@ class TimingCalibrator {
   double heading_ = 0;  // gyro-integrated heading in the run
   double g_ = 0;        // latest gyro (mean rate over the last IMU interval)
   double run_range_ = 0;
+  double run_shift_ = 0;  // net model shift in the run
   std::vector<Sample> run_;
   std::size_t run_head_ = 0;  // ring start once full
   std::vector<Run> closed_;          // kept closed runs (newest last)
   double info_ = 0, weighted_ = 0;  // closed runs: sum 1/var, sum eps/var
   double total_info_ = 0;           // including the current run
+  double total_weighted_ = 0;
   double offset_ = 0;
   std::uint64_t runs_used_ = 0;
 };
