@@ -1,7 +1,7 @@
 // bench-rate-accuracy: both estimators on the rig, hover and survey scenarios, measured against
 // truth and against the Cramér-Rao bound, plus a sweep of magnetometer rate and noise.
 //
-//   bench-rate-accuracy [--synthetic] [--seeds N] [--write DIR] [--no-sweep] [--transport-ms MS]
+//   bench-rate-accuracy [--synthetic] [--seeds N] [--first-seed K] [--write DIR] [--no-sweep] [--transport-ms MS]
 //                       [--link-latency-ms MS]
 //
 // The estimator is told how the simulator's gyro averages (own.gyro_sample_hz = its raw rate), as
@@ -104,6 +104,8 @@ int main(int argc, char** argv) {
   std::string write_dir;
   app.add_flag("--synthetic", synthetic, "synthetic look-alikes instead of the simulator");
   app.add_option("--seeds", seeds, "runs per scenario (different seeds); medians are printed")->capture_default_str();
+  int first_seed = 1;
+  app.add_option("--first-seed", first_seed, "seeds first-seed .. first-seed + seeds - 1")->capture_default_str();
   app.add_option("--write", write_dir, "write the inputs, truth and estimates for flydar-eval-rate here");
   app.add_flag("--no-sweep", no_sweep, "skip the magnetometer rate/noise sweep");
   std::string config_path, only;
@@ -143,7 +145,7 @@ int main(int argc, char** argv) {
     if (!only.empty() && name != only) continue;
     std::map<Variant, std::vector<eval::Metrics>> all;
     double crb1 = 0, crb2 = 0;
-    for (int seed = 1; seed <= seeds; ++seed) {
+    for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
       bench::ScenarioOptions so;
       so.seed = static_cast<std::uint64_t>(seed);
       so.synthetic = synthetic;
@@ -158,7 +160,7 @@ int main(int argc, char** argv) {
       }
       crb1 = eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 1);
       crb2 = eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 2);
-      const bool keep = !write_dir.empty() && seed == 1;
+      const bool keep = !write_dir.empty() && seed == first_seed;
       const Run paper = run(Variant::Paper, s, keep);
       const Run own = run(Variant::Own, s, keep);
       all[Variant::Paper].push_back(eval::compute_metrics(paper.series, s.truth, scored(s)));
