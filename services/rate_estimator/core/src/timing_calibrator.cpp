@@ -1,13 +1,14 @@
 #include "flydar/rate_estimator/timing_calibrator.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "flydar/common/frames.hpp"
 
 namespace flydar::rate {
 
-TimingCalibrator::TimingCalibrator(const TimingCalibratorConfig& config) : config_(config) {}
+TimingCalibrator::TimingCalibrator(const TimingCalibratorConfig& config) : config_(config) { start_run(); }
 
 void TimingCalibrator::reset() { *this = TimingCalibrator(config_); }
 
@@ -19,6 +20,13 @@ double TimingCalibrator::variance_s2(double prior_var) const {
   return total_info_ > 0 ? 1.0 / (1.0 / prior_var + total_info_) : prior_var;
 }
 
+void TimingCalibrator::start_run() {
+  run_.clear();
+  run_head_ = 0;
+  run_count_ = 0;
+  next_evaluation_ = static_cast<std::size_t>(std::max(config_.evaluate_every, 1));
+}
+
 void TimingCalibrator::on_gyro(double /*t*/, double dt, double w, bool trusted, const PhaseOf& phase_of) {
   if (!trusted) {
     if (in_run_) end_run(phase_of);
@@ -27,8 +35,7 @@ void TimingCalibrator::on_gyro(double /*t*/, double dt, double w, bool trusted, 
   if (!in_run_) {
     in_run_ = true;
     heading_ = 0;
-    run_.clear();
-    run_head_ = 0;
+    start_run();
   } else {
     heading_ += w * dt;  // w: the mean rate over the interval (PX4 integrates the gyro)
   }
@@ -44,8 +51,7 @@ void TimingCalibrator::on_mag(double t, double age, double mx, double my, double
   }
   run_shift_ += model_shift;
   if (model_range < 0.8 * run_range_ || std::abs(run_shift_) > config_.max_model_shift_s) {
-    run_.clear();  // the sample-instant model changed under this run: start it again
-    run_head_ = 0;
+    start_run();  // the sample-instant model changed under this run: start it again
     run_range_ = model_range;
     run_shift_ = 0;
   }
@@ -57,7 +63,11 @@ void TimingCalibrator::on_mag(double t, double age, double mx, double my, double
     run_[run_head_] = s;
     run_head_ = (run_head_ + 1) % run_.size();
   }
-  if (run_.size() % static_cast<std::size_t>(config_.evaluate_every) == 0) combine(phase_of);
+  if (++run_count_ >= next_evaluation_) {
+    combine(phase_of);
+    const auto full = static_cast<std::size_t>(config_.max_run_samples);
+    next_evaluation_ = std::min(2 * next_evaluation_, next_evaluation_ + full);
+  }
 }
 
 bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t head, const PhaseOf& phase_of,
@@ -154,8 +164,7 @@ void TimingCalibrator::end_run(const PhaseOf& phase_of) {
     closed_.push_back(std::move(r));
     if (static_cast<int>(closed_.size()) > config_.max_kept_runs) closed_.erase(closed_.begin());
   }
-  run_.clear();
-  run_head_ = 0;
+  start_run();
   combine(phase_of);
 }
 

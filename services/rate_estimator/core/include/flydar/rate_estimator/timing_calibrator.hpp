@@ -28,7 +28,9 @@ struct TimingCalibratorConfig {
   double min_run_s = 0.3;       // shorter runs are ignored
   double min_rate_spread = 1.0; // rad/s: a run must change its rate by this much (std) to count
   int max_run_samples = 4096;   // magnetometer samples kept per run (the oldest are dropped)
-  int evaluate_every = 200;     // magnetometer samples between evaluations of the current run
+  int evaluate_every = 200;     // first evaluation of the current run after this many magnetometer
+                                // samples, then at twice as many each time (the cost per sample
+                                // stays bounded), once the run is full every max_run_samples
   int max_kept_runs = 8;        // closed runs kept for re-evaluation
   double max_model_shift_s = 1e-4;  // the sample-instant model moved its instants this far: run restarts
 };
@@ -70,6 +72,7 @@ class TimingCalibrator {
     std::vector<Sample> samples;  // in time order
     double eps = 0, var = 0;      // its best estimate so far (the iron fit that explains it best)
   };
+  void start_run();
   void end_run(const PhaseOf& phase_of);
   bool run_estimate(const std::vector<Sample>& run, std::size_t head, const PhaseOf& phase_of, double& eps,
                     double& var) const;
@@ -83,6 +86,8 @@ class TimingCalibrator {
   double run_shift_ = 0;  // net model shift in the run
   std::vector<Sample> run_;
   std::size_t run_head_ = 0;  // ring start once full
+  std::size_t run_count_ = 0;  // samples added to the run since it started
+  std::size_t next_evaluation_ = 0;
   std::vector<Run> closed_;          // kept closed runs (newest last)
   double info_ = 0, weighted_ = 0;  // closed runs: sum 1/var, sum eps/var
   double total_info_ = 0;           // including the current run
