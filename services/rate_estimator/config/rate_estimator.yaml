@@ -15,6 +15,8 @@ own:                       # the project's estimator (quadrature_tracker.hpp)
   target_walk: 0.3         # rad/s/sqrt(s): how fast the commanded rate wanders in steady state
   use_centripetal: true    # use the accelerometer's centripetal acceleration (IMU off the spin axis)
   gyro_noise_rad_s: 0.005
+  gyro_sample_hz: 0        # point samples averaged into each IMU gyro value; 0 = a continuous mean
+                           # (PX4's integrator); the simulator (tools/sim) averages 1000 Hz samples
   mag_latency_sd_s: 0.0005 # unknown magnetometer delivery latency, 1 sigma
   timing:
     jitter_s: 0.00015      # magnetometer sample instants stray this far from their grid

@@ -25,13 +25,15 @@ TEST(RateEstimatorConfig, ShippedFilesLoad) {
 }
 
 TEST(RateEstimatorConfig, ValuesAndErrorsNameTheKey) {
-  ConfigMap map = ConfigMap::from_string("method: paper\ntick_hz: 500\nown:\n  target_walk: 0.7\n  iron:\n    memory_samples: 300\n", "r.yaml");
+  ConfigMap map = ConfigMap::from_string("method: paper\ntick_hz: 500\nown:\n  target_walk: 0.7\n  gyro_sample_hz: 1000\n  estimate_timing: true\n  iron:\n    memory_samples: 300\n", "r.yaml");
   RateEstimatorConfig c;
   load(map, c);
   map.finish();
   EXPECT_EQ(c.method, Method::Paper);
   EXPECT_EQ(c.tick_hz, 500.0);
   EXPECT_EQ(c.own.target_walk, 0.7);
+  EXPECT_EQ(c.own.gyro_sample_hz, 1000.0);
+  EXPECT_TRUE(c.own.estimate_timing);
   EXPECT_EQ(c.own.iron.memory_samples, 300.0);
   auto paper = make_estimator(c);
   EXPECT_EQ(paper->method(), Method::Paper);

@@ -181,3 +181,27 @@ TEST(QuadratureTracker, ReportsVariancesThatCoverItsErrors) {
   }
   EXPECT_GT(static_cast<double>(inside) / n, 0.9);
 }
+
+TEST(QuadratureTracker, LearnsTheMagnetometerOffsetFromTheSpinUpBeforeItLocks) {
+  // PX4-like commensurate clocks (200 Hz IMU, 100 Hz magnetometer): the fresh flags place the
+  // samples only within the 5 ms IMU period. Here they are 4 ms old when delivered (measured 1 ms
+  // after an IMU instant, 0.5 ms latency), the model's centre says 2.5 ms: 1.5 ms unknown, 4.3 deg
+  // at 8 Hz. The gyro is trusted only during the spin-up (below 5.56 Hz), before lock.
+  SyntheticConfig c;
+  c.imu_hz = 200;
+  c.mag_hz = 100;
+  c.mag_clock_ppm = 0;
+  c.mag_phase_s = 0.001;
+  c.mag_latency_s = 0.0005;
+  c.initial_rate_hz = 0;
+  c.tau_s = 0.6;
+  c.command = {{0.0, 0.0}, {1.0, 8.0}};
+  c.duration_s = 25;
+  const auto run = generate(c);
+  QuadratureTracker est;
+  const auto r = run_estimator(est, run, 200, 6.0);  // saturated from about 2 s on
+  EXPECT_EQ(r.tracking_fraction, 1.0);
+  EXPECT_GE(est.timing_calibration().runs_used(), 1u);
+  EXPECT_NEAR(est.timing_calibration().offset_s(2e-6), 0.0015, 0.0003);
+  EXPECT_LT(r.rms_heading_deg, 1.0);
+}

@@ -18,15 +18,17 @@ const TimingCalibrator::PhaseOf kIdentity = [](double mx, double my, double& pha
 };
 
 // Rate steps 3 -> 5 Hz (first order, tau 0.4 s); gyro at 200 Hz (mean over each interval, with a
-// bias); magnetometer phase at the true instant, the model believing it `error_s` later.
-double run(double error_s, double gyro_bias, double phase_noise, int seed) {
+// bias); magnetometer phase at the true instant, the model believing it `error_s` later. From
+// sample `switch_at` on the error is `later_error_s`, and the sample-instant model says it moved
+// its instants by that difference (in one step).
+void feed(TimingCalibrator& cal, double error_s, double gyro_bias, double phase_noise, int seed, int samples = 8000,
+          int switch_at = -1, double later_error_s = 0) {
   std::mt19937 rng(static_cast<unsigned>(seed));
   std::normal_distribution<double> n(0, 1);
-  TimingCalibrator cal;
   const double dt = 0.005;
   double w = hz_to_rad_s(3), psi = 0;
   std::vector<double> psi_hist, w_hist;
-  for (int k = 0; k < 8000; ++k) {
+  for (int k = 0; k < samples; ++k) {
     const double t = k * dt;
     const double cmd = hz_to_rad_s(3.0 + std::floor(t / 8.0) * 0.5);
     // integrate finely over the interval, remembering the mean rate
@@ -40,15 +42,22 @@ double run(double error_s, double gyro_bias, double phase_noise, int seed) {
     w_hist.push_back(w);
     cal.on_gyro(t, dt, mean - gyro_bias + 0.002 * n(rng), true, kIdentity);
     if (k % 2 == 0 && k > 2) {
-      const double age_true = 0.0025 + error_s;  // the model says 2.5 ms
+      const bool later = switch_at >= 0 && k >= switch_at;
+      const double shift = later && k - 2 < switch_at ? later_error_s - error_s : 0.0;
+      const double age_true = 0.0025 + (later ? later_error_s : error_s);  // the model says 2.5 ms
       // psi at t - age_true (interpolate within the last interval)
       const double f = age_true / dt;
       const double p = psi_hist[psi_hist.size() - 1] - f * (psi_hist[psi_hist.size() - 1] - psi_hist[psi_hist.size() - 2]);
       const double ph = p + phase_noise * n(rng);
-      cal.on_mag(t, 0.0025, std::cos(ph), -std::sin(ph), w, 0.0, 0.0, kIdentity);
+      cal.on_mag(t, 0.0025, std::cos(ph), -std::sin(ph), w, 0.0, shift, kIdentity);
     }
   }
-  cal.on_gyro(40.0, dt, 0, false, kIdentity);  // the run ends
+  cal.on_gyro(samples * dt, dt, 0, false, kIdentity);  // the run ends
+}
+
+double run(double error_s, double gyro_bias, double phase_noise, int seed) {
+  TimingCalibrator cal;
+  feed(cal, error_s, gyro_bias, phase_noise, seed);
   return cal.offset_s();
 }
 }  // namespace
@@ -70,4 +79,27 @@ TEST(TimingCalibrator, AtOneRateItLearnsNothing) {
   EXPECT_EQ(cal.runs_used(), 0u);
   EXPECT_EQ(cal.offset_s(), 0.0);
   EXPECT_EQ(cal.variance_s2(1e-6), 1e-6);
+}
+
+TEST(TimingCalibrator, APriorShrinksAWeakRunAndNotAStrongOne) {
+  const double prior = 1e-6;  // (1 ms)^2
+  TimingCalibrator strong, weak;
+  feed(strong, 1.2e-3, 0.0, 0.005, 3);
+  feed(weak, 1.2e-3, 0.0, 0.3, 3, 2000);  // noisy and short: 8 s, one rate step
+  ASSERT_EQ(strong.runs_used(), 1u);
+  ASSERT_EQ(weak.runs_used(), 1u);
+  EXPECT_NEAR(strong.offset_s(prior), strong.offset_s(), 0.02 * std::abs(strong.offset_s()));
+  // Posterior mean = likelihood estimate * (1 - posterior variance / prior variance).
+  const double v = weak.variance_s2(prior);
+  EXPECT_GT(v, 0.1 * prior);
+  EXPECT_NEAR(weak.offset_s(prior), weak.offset_s() * (1.0 - v / prior), 1e-9);
+  EXPECT_LT(std::abs(weak.offset_s(prior)), 0.9 * std::abs(weak.offset_s()));
+}
+
+TEST(TimingCalibrator, ARunStartsAgainWhenTheSampleInstantModelMoves) {
+  // The first half believes the instants 3 ms off, then the model moves them by 1.8 ms: what the
+  // run measured before no longer applies, only the second half counts.
+  TimingCalibrator cal;
+  feed(cal, 3.0e-3, 0.0, 0.005, 4, 8000, 4000, 1.2e-3);
+  EXPECT_NEAR(cal.offset_s(), 1.2e-3, 0.15e-3);
 }
