@@ -24,6 +24,7 @@ void TimingCalibrator::start_run() {
   run_.clear();
   run_head_ = 0;
   run_count_ = 0;
+  run_w_ = run_w2_ = 0;
   next_evaluation_ = static_cast<std::size_t>(std::max(config_.evaluate_every, 1));
 }
 
@@ -50,6 +51,7 @@ void TimingCalibrator::on_mag(double t, double age, double mx, double my, double
     run_shift_ = 0;
   }
   run_shift_ += model_shift;
+  total_shift_ += model_shift;
   if (model_range < 0.8 * run_range_ || std::abs(run_shift_) > config_.max_model_shift_s) {
     start_run();  // the sample-instant model changed under this run: start it again
     run_range_ = model_range;
@@ -62,6 +64,18 @@ void TimingCalibrator::on_mag(double t, double age, double mx, double my, double
   } else {
     run_[run_head_] = s;
     run_head_ = (run_head_ + 1) % run_.size();
+  }
+  run_w_ += w;
+  run_w2_ += w * w;
+  const double nw = static_cast<double>(run_count_ + 1);
+  const double spread2 = run_w2_ / nw - (run_w_ / nw) * (run_w_ / nw);
+  if (run_.size() > 1 && t - run_[run_head_].t >= config_.max_run_s &&
+      spread2 > config_.min_rate_spread * config_.min_rate_spread) {
+    // Long enough, and the rate changed enough in it to count: closed here and a new run begins
+    // (the gyro heading carries on).
+    end_run(phase_of);
+    in_run_ = true;
+    return;
   }
   if (++run_count_ >= next_evaluation_) {
     combine(phase_of);
@@ -121,7 +135,8 @@ bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t 
 }
 
 void TimingCalibrator::refresh(const PhaseOf& phase_of) {
-  info_ = weighted_ = 0;
+  info_ = retired_info_;
+  weighted_ = retired_weighted_;
   for (Run& r : closed_) {
     double eps = 0, var = 0;
     if (run_estimate(r.samples, 0, phase_of, eps, var) && var < r.var) {
@@ -129,14 +144,17 @@ void TimingCalibrator::refresh(const PhaseOf& phase_of) {
       r.var = var;
     }
     info_ += 1.0 / r.var;
-    weighted_ += r.eps / r.var;
+    weighted_ += (r.eps - r.shift_at) / r.var;
   }
   combine(phase_of);
 }
 
 void TimingCalibrator::combine(const PhaseOf& phase_of) {
   double eps = 0, var = 0;
-  double info = info_, weighted = weighted_;
+  // Closed runs measured the offset against the sample-instant model of their time; the model has
+  // moved its instants by total_shift_ - shift_at since (an instant later by s is an age shorter
+  // by s: the offset to add grows by s).
+  double info = info_, weighted = weighted_ + total_shift_ * info_;
   if (in_run_ && run_estimate(run_, run_head_, phase_of, eps, var)) {
     info += 1.0 / var;
     weighted += eps / var;
@@ -153,16 +171,21 @@ void TimingCalibrator::end_run(const PhaseOf& phase_of) {
   double eps = 0, var = 0;
   if (run_estimate(run_, run_head_, phase_of, eps, var)) {
     info_ += 1.0 / var;
-    weighted_ += eps / var;
+    weighted_ += (eps - total_shift_) / var;
     ++runs_used_;
     // Kept (in time order) for re-evaluation with a better iron calibration later.
     Run r;
     r.eps = eps;
     r.var = var;
+    r.shift_at = total_shift_;
     r.samples.reserve(run_.size());
     for (std::size_t i = 0; i < run_.size(); ++i) r.samples.push_back(run_[(run_head_ + i) % run_.size()]);
     closed_.push_back(std::move(r));
-    if (static_cast<int>(closed_.size()) > config_.max_kept_runs) closed_.erase(closed_.begin());
+    if (static_cast<int>(closed_.size()) > config_.max_kept_runs) {
+      retired_info_ += 1.0 / closed_.front().var;  // no longer re-evaluated, still counted
+      retired_weighted_ += (closed_.front().eps - closed_.front().shift_at) / closed_.front().var;
+      closed_.erase(closed_.begin());
+    }
   }
   start_run();
   combine(phase_of);

@@ -19,10 +19,10 @@ const TimingCalibrator::PhaseOf kIdentity = [](double mx, double my, double& pha
 
 // Rate steps 3 -> 5 Hz (first order, tau 0.4 s); gyro at 200 Hz (mean over each interval, with a
 // bias); magnetometer phase at the true instant, the model believing it `error_s` later. From
-// sample `switch_at` on the error is `later_error_s`, and the sample-instant model says it moved
-// its instants by that difference (in one step).
+// sample `switch_at` on the model corrects its instants by `correction_s` (ages that much longer,
+// reported as a shift of its instants) and is left `error_s - correction_s` off.
 void feed(TimingCalibrator& cal, double error_s, double gyro_bias, double phase_noise, int seed, int samples = 8000,
-          int switch_at = -1, double later_error_s = 0) {
+          int switch_at = -1, double correction_s = 0) {
   std::mt19937 rng(static_cast<unsigned>(seed));
   std::normal_distribution<double> n(0, 1);
   const double dt = 0.005;
@@ -43,13 +43,14 @@ void feed(TimingCalibrator& cal, double error_s, double gyro_bias, double phase_
     cal.on_gyro(t, dt, mean - gyro_bias + 0.002 * n(rng), true, kIdentity);
     if (k % 2 == 0 && k > 2) {
       const bool later = switch_at >= 0 && k >= switch_at;
-      const double shift = later && k - 2 < switch_at ? later_error_s - error_s : 0.0;
-      const double age_true = 0.0025 + (later ? later_error_s : error_s);  // the model says 2.5 ms
+      const double shift = later && k - 2 < switch_at ? -correction_s : 0.0;
+      const double model_age = 0.0025 + (later ? correction_s : 0.0);
+      const double age_true = 0.0025 + error_s;
       // psi at t - age_true (interpolate within the last interval)
       const double f = age_true / dt;
       const double p = psi_hist[psi_hist.size() - 1] - f * (psi_hist[psi_hist.size() - 1] - psi_hist[psi_hist.size() - 2]);
       const double ph = p + phase_noise * n(rng);
-      cal.on_mag(t, 0.0025, std::cos(ph), -std::sin(ph), w, 0.0, shift, kIdentity);
+      cal.on_mag(t, model_age, std::cos(ph), -std::sin(ph), w, 0.0, shift, kIdentity);
     }
   }
   cal.on_gyro(samples * dt, dt, 0, false, kIdentity);  // the run ends
@@ -86,7 +87,7 @@ TEST(TimingCalibrator, APriorShrinksAWeakRunAndNotAStrongOne) {
   TimingCalibrator strong, weak;
   feed(strong, 1.2e-3, 0.0, 0.005, 3);
   feed(weak, 1.2e-3, 0.0, 0.3, 3, 2000);  // noisy and short: 8 s, one rate step
-  ASSERT_EQ(strong.runs_used(), 1u);
+  ASSERT_GE(strong.runs_used(), 1u);
   ASSERT_EQ(weak.runs_used(), 1u);
   EXPECT_NEAR(strong.offset_s(prior), strong.offset_s(), 0.02 * std::abs(strong.offset_s()));
   // Posterior mean = likelihood estimate * (1 - posterior variance / prior variance).
@@ -96,10 +97,11 @@ TEST(TimingCalibrator, APriorShrinksAWeakRunAndNotAStrongOne) {
   EXPECT_LT(std::abs(weak.offset_s(prior)), 0.9 * std::abs(weak.offset_s()));
 }
 
-TEST(TimingCalibrator, ARunStartsAgainWhenTheSampleInstantModelMoves) {
-  // The first half believes the instants 3 ms off, then the model moves them by 1.8 ms: what the
-  // run measured before no longer applies, only the second half counts.
+TEST(TimingCalibrator, FollowsTheSampleInstantModelWhenItMoves) {
+  // The model's instants are 3 ms off, then it moves them by 1.8 ms: the run in progress restarts
+  // (its samples mix both), the runs already closed are carried over by the shift; 1.2 ms remain.
   TimingCalibrator cal;
-  feed(cal, 3.0e-3, 0.0, 0.005, 4, 8000, 4000, 1.2e-3);
-  EXPECT_NEAR(cal.offset_s(), 1.2e-3, 0.15e-3);
+  feed(cal, 3.0e-3, 0.0, 0.005, 4, 8000, 4000, 1.8e-3);
+  EXPECT_GE(cal.runs_used(), 2u);
+  EXPECT_NEAR(cal.offset_s(), 1.2e-3, 0.1e-3);
 }

@@ -26,6 +26,10 @@ namespace flydar::rate {
 
 struct TimingCalibratorConfig {
   double min_run_s = 0.3;       // shorter runs are ignored
+  double max_run_s = 8.0;       // longer stretches are split into runs of at least this length (once
+                                // their rate spread counts): over each the gyro bias is a constant
+                                // plus a drift, which over minutes it is not (its random walk would
+                                // pass for an offset while the rate climbs)
   double min_rate_spread = 1.0; // rad/s: a run must change its rate by this much (std) to count
   int max_run_samples = 4096;   // magnetometer samples kept per run (the oldest are dropped)
   int evaluate_every = 200;     // first evaluation of the current run after this many magnetometer
@@ -71,6 +75,7 @@ class TimingCalibrator {
   struct Run {
     std::vector<Sample> samples;  // in time order
     double eps = 0, var = 0;      // its best estimate so far (the iron fit that explains it best)
+    double shift_at = 0;          // total model shift when it closed
   };
   void start_run();
   void end_run(const PhaseOf& phase_of);
@@ -84,12 +89,15 @@ class TimingCalibrator {
   double g_ = 0;        // latest gyro (mean rate over the last IMU interval)
   double run_range_ = 0;
   double run_shift_ = 0;  // net model shift in the run
+  double total_shift_ = 0;  // net model shift since the start
   std::vector<Sample> run_;
   std::size_t run_head_ = 0;  // ring start once full
   std::size_t run_count_ = 0;  // samples added to the run since it started
+  double run_w_ = 0, run_w2_ = 0;  // sums of the rate and its square over them
   std::size_t next_evaluation_ = 0;
   std::vector<Run> closed_;          // kept closed runs (newest last)
-  double info_ = 0, weighted_ = 0;  // closed runs: sum 1/var, sum eps/var
+  double info_ = 0, weighted_ = 0;  // closed runs: sum 1/var, sum (eps - shift_at)/var
+  double retired_info_ = 0, retired_weighted_ = 0;  // of closed runs no longer kept
   double total_info_ = 0;           // including the current run
   double total_weighted_ = 0;
   double offset_ = 0;
