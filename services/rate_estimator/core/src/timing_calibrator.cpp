@@ -92,7 +92,12 @@ bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t 
   auto at = [&](std::size_t i) -> const Sample& { return run[(head + i) % n]; };
   const double t0 = at(0).t;
   if (at(n - 1).t - t0 < config_.min_run_s) return false;
-  double a[3][3] = {}, b[3] = {}, yy = 0;
+  // Regressors: 1, t, w and, for the iron calibration's residual errors (hard iron: first harmonic
+  // of the heading, soft iron: second), cos k phi, sin k phi for k = 1..harmonics.
+  const int np = 3 + 2 * std::clamp(config_.harmonics, 0, 4);
+  Eigen::MatrixXd am = Eigen::MatrixXd::Zero(np, np);
+  Eigen::VectorXd bv = Eigen::VectorXd::Zero(np), x(np);
+  double yy = 0, sum_w = 0, sum_w2 = 0;
   double last = 0;
   bool have = false;
   std::size_t used = 0;
@@ -104,33 +109,35 @@ bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t 
     if (have) y = last + wrap_pi(y - last);  // unwrapped through the run
     last = y;
     have = true;
-    const double x[3] = {1.0, s.t - t0, s.w};
-    for (int r = 0; r < 3; ++r) {
-      b[r] += x[r] * y;
-      for (int c = 0; c < 3; ++c) a[r][c] += x[r] * x[c];
+    x(0) = 1.0;
+    x(1) = s.t - t0;
+    x(2) = s.w;
+    for (int k = 1; 1 + 2 * k < np; ++k) {
+      x(1 + 2 * k) = std::cos(k * phase);
+      x(2 + 2 * k) = std::sin(k * phase);
     }
+    am.selfadjointView<Eigen::Lower>().rankUpdate(x);
+    bv += x * y;
     yy += y * y;
+    sum_w += s.w;
+    sum_w2 += s.w * s.w;
     ++used;
   }
   if (used < 10) return false;
   const double nu = static_cast<double>(used);
-  const double mean_w = a[0][2] / nu;
-  const double var_w = a[2][2] / nu - mean_w * mean_w;
+  const double mean_w = sum_w / nu;
+  const double var_w = sum_w2 / nu - mean_w * mean_w;
   if (!(var_w > config_.min_rate_spread * config_.min_rate_spread)) return false;
-  Eigen::Matrix3d am;
-  Eigen::Vector3d bv;
-  for (int r = 0; r < 3; ++r) {
-    bv(r) = b[r];
-    for (int c = 0; c < 3; ++c) am(r, c) = a[r][c];
-  }
-  Eigen::LDLT<Eigen::Matrix3d> ldlt(am);
-  if (ldlt.info() != Eigen::Success) return false;
-  const Eigen::Vector3d p = ldlt.solve(bv);
+  am = am.selfadjointView<Eigen::Lower>();
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(am);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+  const Eigen::VectorXd p = ldlt.solve(bv);
   const double rss = std::max(yy - p.dot(bv), 0.0);
-  const double sigma2 = rss / std::max(nu - 3.0, 1.0);
-  const Eigen::Matrix3d cov = ldlt.solve(Eigen::Matrix3d::Identity()) * sigma2;
+  const double sigma2 = rss / std::max(nu - np, 1.0);
+  Eigen::VectorXd e2 = Eigen::VectorXd::Zero(np);
+  e2(2) = 1.0;
   eps = -p(2);
-  var = cov(2, 2);
+  var = ldlt.solve(e2)(2) * sigma2;
   return std::isfinite(eps) && var > 0;
 }
 

@@ -9,7 +9,9 @@
 // the true heading change, so the magnetometer phase minus the gyro-integrated heading is
 //     y = -c - d t - w eps      (c: heading offset of the run, d: residual gyro bias)
 // and a least-squares fit of y on [1, t, w] over each stretch of trusted gyro (a "run") gives
-// eps with its variance. Runs are combined by inverse-variance weighting; a run whose rate hardly
+// eps with its variance; the first and second harmonics of the heading are fitted beside them
+// (what the iron calibration leaves: a slow spin-up sweeps the heading slowly, and an error that
+// depends on the heading would otherwise correlate with the rate). Runs are combined by inverse-variance weighting; a run whose rate hardly
 // changed contributes nothing. The raw magnetometer readings of a run are kept, and their phases
 // computed with the latest iron calibration whenever the run is evaluated, so a spin-up that
 // happened while the calibration was still young is still usable; a re-evaluation replaces a run's
@@ -26,6 +28,7 @@ namespace flydar::rate {
 
 struct TimingCalibratorConfig {
   double min_run_s = 0.3;       // shorter runs are ignored
+  int harmonics = 2;            // heading harmonics fitted beside the offset (iron calibration errors)
   double max_run_s = 8.0;       // longer stretches are split into runs of at least this length (once
                                 // their rate spread counts): over each the gyro bias is a constant
                                 // plus a drift, which over minutes it is not (its random walk would
