@@ -94,7 +94,8 @@ bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t 
   if (at(n - 1).t - t0 < config_.min_run_s) return false;
   // Regressors: 1, t, w and, for the iron calibration's residual errors (hard iron: first harmonic
   // of the heading, soft iron: second), cos k phi, sin k phi for k = 1..harmonics.
-  const int np = 3 + 2 * std::clamp(config_.harmonics, 0, 4);
+  const int nh = std::clamp(config_.harmonics, 0, 4);
+  const int np = 3 + 2 * nh + (config_.motor_field ? 2 : 0);
   Eigen::MatrixXd am = Eigen::MatrixXd::Zero(np, np);
   Eigen::VectorXd bv = Eigen::VectorXd::Zero(np), x(np);
   double yy = 0, sum_w = 0, sum_w2 = 0;
@@ -112,9 +113,13 @@ bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t 
     x(0) = 1.0;
     x(1) = s.t - t0;
     x(2) = s.w;
-    for (int k = 1; 1 + 2 * k < np; ++k) {
+    for (int k = 1; k <= nh; ++k) {
       x(1 + 2 * k) = std::cos(k * phase);
       x(2 + 2 * k) = std::sin(k * phase);
+    }
+    if (config_.motor_field) {
+      x(3 + 2 * nh) = s.w * s.w * std::cos(phase);
+      x(4 + 2 * nh) = s.w * s.w * std::sin(phase);
     }
     am.selfadjointView<Eigen::Lower>().rankUpdate(x);
     bv += x * y;

@@ -9,9 +9,12 @@
 // the true heading change, so the magnetometer phase minus the gyro-integrated heading is
 //     y = -c - d t - w eps      (c: heading offset of the run, d: residual gyro bias)
 // and a least-squares fit of y on [1, t, w] over each stretch of trusted gyro (a "run") gives
-// eps with its variance; the first and second harmonics of the heading are fitted beside them
-// (what the iron calibration leaves: a slow spin-up sweeps the heading slowly, and an error that
-// depends on the heading would otherwise correlate with the rate). Runs are combined by inverse-variance weighting; a run whose rate hardly
+// eps with its variance; fitted beside them are the first and second harmonics of the heading
+// (what the iron calibration leaves) and a first harmonic whose amplitude grows with w^2 (the
+// motor current's field, throttle ~ w^2: a hard-iron offset that changes with the rate, which the
+// iron fit averages over). A spin-up sweeps the heading slowly while the rate climbs: an error
+// that depends on the heading and the throttle would otherwise pass for an offset (it did: up to
+// 0.5 ms, depending on the heading at rest). Runs are combined by inverse-variance weighting; a run whose rate hardly
 // changed contributes nothing. The raw magnetometer readings of a run are kept, and their phases
 // computed with the latest iron calibration whenever the run is evaluated, so a spin-up that
 // happened while the calibration was still young is still usable; a re-evaluation replaces a run's
@@ -29,6 +32,8 @@ namespace flydar::rate {
 struct TimingCalibratorConfig {
   double min_run_s = 0.3;       // shorter runs are ignored
   int harmonics = 2;            // heading harmonics fitted beside the offset (iron calibration errors)
+  bool motor_field = true;      // and a first harmonic growing with w^2: the motor current's field
+                                // (throttle ~ w^2) shifts the hard iron the iron fit averages over
   double max_run_s = 8.0;       // longer stretches are split into runs of at least this length (once
                                 // their rate spread counts): over each the gyro bias is a constant
                                 // plus a drift, which over minutes it is not (its random walk would
