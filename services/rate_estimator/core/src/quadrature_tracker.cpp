@@ -16,7 +16,11 @@ enum : int { kPsi = 0, kW = 1, kC = 2, kB = 3, kD = 4, kE = 5, kGc = 6, kGs = 7 
 }
 
 QuadratureTracker::QuadratureTracker(const QuadratureTrackerConfig& config)
-    : config_(config), iron_(config.iron), timing_(config.timing), centripetal_(config.centripetal) {
+    : config_(config),
+      iron_(config.iron),
+      timing_(config.timing),
+      centripetal_(config.centripetal),
+      calib_(config.timing_calibration) {
   // The timing calibrator re-computes phases of stored readings with the current iron fit.
   phase_of_ = [this](double mx, double my, double& phase) {
     if (!iron_.valid()) return false;

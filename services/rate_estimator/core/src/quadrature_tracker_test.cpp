@@ -205,3 +205,37 @@ TEST(QuadratureTracker, LearnsTheMagnetometerOffsetFromTheSpinUpBeforeItLocks) {
   EXPECT_NEAR(est.timing_calibration().offset_s(2e-6), 0.0015, 0.0003);
   EXPECT_LT(r.rms_heading_deg, 1.0);
 }
+
+TEST(QuadratureTracker, TheMotorsFieldDuringTheSpinUpDoesNotPassForATimingOffset) {
+  // As above, plus the motor current's field growing with the throttle (~ rate^2, 0.025 G at full
+  // throttle, the simulator's value): the iron fit of the spinning phase averages over it, so during
+  // the slow start of the spin-up the phase carries an error that depends on the heading and the
+  // rate. Fitted beside the offset, it does not bias it; without that term, for this heading, it does.
+  SyntheticConfig c;
+  c.imu_hz = 200;
+  c.mag_hz = 100;
+  c.mag_clock_ppm = 0;
+  c.mag_phase_s = 0.001;
+  c.mag_latency_s = 0.0005;
+  c.initial_rate_hz = 0;
+  c.tau_s = 0.6;
+  c.command = {{0.0, 0.0}, {1.0, 8.0}};
+  c.duration_s = 25;
+  c.motor_x_g = 0.02;
+  c.motor_y_g = -0.015;
+  auto error_ms = [&](bool motor_term, double heading) {
+    c.initial_heading_rad = heading;
+    QuadratureTrackerConfig q;
+    q.timing_calibration.motor_field = motor_term;
+    QuadratureTracker est(q);
+    run_estimator(est, generate(c), 200, 6.0);
+    return (est.timing_calibration().offset_s(2e-6) - 0.0015) * 1e3;
+  };
+  double worst_with = 0, worst_without = 0;
+  for (double h : {0.0, 1.6, 3.1, 4.7}) {
+    worst_with = std::max(worst_with, std::abs(error_ms(true, h)));
+    worst_without = std::max(worst_without, std::abs(error_ms(false, h)));
+  }
+  EXPECT_LT(worst_with, 0.3);  // ms (0.2 measured; 0.7 without the term)
+  EXPECT_GT(worst_without, 2.0 * worst_with);
+}

@@ -82,8 +82,11 @@ SyntheticRun generate(const SyntheticConfig& c) {
   auto mag_reading = [&](double t, double out[3]) {
     const double s = psi_at(t);
     const double bx = c.field_h_g * std::cos(s), by = -c.field_h_g * std::sin(s);
-    out[0] = c.soft_xx * bx + c.soft_xy * by + c.hard_x_g + c.mag_noise_g * gauss(rng);
-    out[1] = c.soft_xy * bx + c.soft_yy * by + c.hard_y_g + c.mag_noise_g * gauss(rng);
+    // The motor current's field, body-fixed, with the throttle ~ (rate / full-throttle rate)^2.
+    const double rel = c.motor_full_hz > 0 ? rad_s_to_hz(run.truth.rate_at(t)) / c.motor_full_hz : 0.0;
+    const double thr = rel * rel;
+    out[0] = c.soft_xx * bx + c.soft_xy * by + c.hard_x_g + c.motor_x_g * thr + c.mag_noise_g * gauss(rng);
+    out[1] = c.soft_xy * bx + c.soft_yy * by + c.hard_y_g + c.motor_y_g * thr + c.mag_noise_g * gauss(rng);
     out[2] = c.field_v_g + c.mag_noise_g * gauss(rng);
   };
   const double mag_period = 1.0 / (c.mag_hz * (1.0 + c.mag_clock_ppm * 1e-6));

@@ -36,6 +36,8 @@ struct SyntheticConfig {
   double mag_noise_g = 0.003;     // per axis, 1 sigma
   double hard_x_g = 0.0, hard_y_g = 0.0;   // hard-iron offset, body frame
   double soft_xx = 1.0, soft_xy = 0.0, soft_yy = 1.0;  // symmetric soft-iron matrix
+  double motor_x_g = 0.0, motor_y_g = 0.0;  // motor current's field at full throttle, body frame
+  double motor_full_hz = 8.2;     // spin rate at full throttle (throttle ~ (rate / this)^2)
   double gyro_range_rad_s = 34.906585;
   bool gyro_wraps = false;        // beyond range: wraps to the other sign instead of clipping
   double gyro_noise_rad_s = 0.003;  // per sample, 1 sigma (on the mean rate over each IMU interval)

@@ -94,6 +94,7 @@ struct QuadratureTrackerConfig {
   IronCalibrationConfig iron;
   MagTimingConfig timing;
   CentripetalConfig centripetal;
+  TimingCalibratorConfig timing_calibration;
 };
 
 class QuadratureTracker final : public Estimator {
