@@ -45,7 +45,10 @@ class RateChain : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(RateChain, TracksThroughGyroSaturationOverDds) {
   const std::string method = GetParam();
-  const int domain = flydar::testing::unique_domain() + (method == std::string("paper") ? 1 : 0);
+  // The domain this process claimed (unique_domain's lock). Not + 1 for the second method: that
+  // one is another test process's claim under ctest -j (it heard the other method's estimates).
+  // Run in one process, the methods follow each other and the first one's nodes have exited.
+  const int domain = flydar::testing::unique_domain();
   const std::map<std::string, std::string> env = {{"FLYDAR_DDS_DOMAIN", std::to_string(domain)},
                                                   {"FLYDAR_LOG_LEVEL", "warn"}};
   // A free UDP port for the gateway.
