@@ -1,7 +1,11 @@
 // bench-rate-accuracy: both estimators on the rig, hover and survey scenarios, measured against
 // truth and against the Cramér-Rao bound, plus a sweep of magnetometer rate and noise.
 //
-//   bench-rate-accuracy [--synthetic] [--seeds N] [--write DIR] [--no-sweep] [--transport-ms MS]
+//   bench-rate-accuracy [--synthetic] [--seeds N] [--first-seed K] [--write DIR] [--no-sweep] [--transport-ms MS]
+//                       [--link-latency-ms MS]
+//
+// The estimator is told how the simulator's gyro averages (own.gyro_sample_hz = its raw rate), as
+// a user configures it for the autopilot, unless the --config YAML sets it.
 //
 // --write DIR leaves imu.csv, rate.csv (truth) and est_<method>.csv per scenario in DIR/<scenario>/
 // for flydar-eval-rate (the figures).
@@ -34,6 +38,7 @@ struct Run {
 };
 
 RateEstimatorConfig g_config;
+bool g_gyro_sample_hz_configured = false;
 
 // The variants measured: the paper's EKF, the project's estimator, and the project's estimator
 // without the accelerometer (magnetometer + gyro only: the like-for-like comparison with the
@@ -45,6 +50,7 @@ Run run(Variant v, const bench::Scenario& s, bool keep_outputs) {
   RateEstimatorConfig c = g_config;
   c.method = v == Variant::Paper ? Method::Paper : Method::Own;
   if (v == Variant::OwnMag) c.own.use_centripetal = false;
+  if (!g_gyro_sample_hz_configured) c.own.gyro_sample_hz = s.gyro_sample_hz;
   auto est = make_estimator(c);
   TickDriver d(*est, c.tick_hz);
   Run r;
@@ -98,6 +104,8 @@ int main(int argc, char** argv) {
   std::string write_dir;
   app.add_flag("--synthetic", synthetic, "synthetic look-alikes instead of the simulator");
   app.add_option("--seeds", seeds, "runs per scenario (different seeds); medians are printed")->capture_default_str();
+  int first_seed = 1;
+  app.add_option("--first-seed", first_seed, "seeds first-seed .. first-seed + seeds - 1")->capture_default_str();
   app.add_option("--write", write_dir, "write the inputs, truth and estimates for flydar-eval-rate here");
   app.add_flag("--no-sweep", no_sweep, "skip the magnetometer rate/noise sweep");
   std::string config_path, only;
@@ -107,11 +115,17 @@ int main(int argc, char** argv) {
   app.add_option("--transport-ms", transport_ms, "simulator: autopilot -> gateway latency, stays in the stamps")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  double link_ms = 0.0;
+  app.add_option("--link-latency-ms", link_ms,
+                 "the gateway's configured link latency (clock.min_latency_s), subtracted from arrivals")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   CLI11_PARSE(app, argc, argv);
   if (!config_path.empty()) {
     ConfigMap map = ConfigMap::load_file(config_path);
     load(map, g_config);
     map.finish();
+    g_gyro_sample_hz_configured = ConfigMap::load_file(config_path).section("own").has("gyro_sample_hz");
   }
   synthetic = synthetic || !bench::have_simulator();
 
@@ -123,6 +137,7 @@ int main(int argc, char** argv) {
 
   std::printf("## Accuracy (%s, %d seed%s; medians over seeds; transport %.1f ms)\n\n",
               synthetic ? "synthetic look-alikes" : "simulator", seeds, seeds > 1 ? "s" : "", transport_ms);
+  if (link_ms > 0) std::printf("(gateway configured with a %.2f ms link latency)\n\n", link_ms);
   std::printf("| scenario | method | RMS rate error (Hz) | max (Hz) | steady RMS (Hz) | steady std (Hz) | CRB 1 s (Hz) |"
               " std / CRB | settling to 1%% (s) | heading RMS (deg) | heading mean (deg) | tracking |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -130,11 +145,12 @@ int main(int argc, char** argv) {
     if (!only.empty() && name != only) continue;
     std::map<Variant, std::vector<eval::Metrics>> all;
     double crb1 = 0, crb2 = 0;
-    for (int seed = 1; seed <= seeds; ++seed) {
+    for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
       bench::ScenarioOptions so;
       so.seed = static_cast<std::uint64_t>(seed);
       so.synthetic = synthetic;
       so.transport_s = transport_ms * 1e-3;
+      so.link_latency_s = link_ms * 1e-3;
       bench::Scenario s;
       try {
         s = bench::make_scenario(name, so);
@@ -144,7 +160,7 @@ int main(int argc, char** argv) {
       }
       crb1 = eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 1);
       crb2 = eval::crb_frequency_std_hz(s.mag_amplitude_g, s.mag_noise_g, s.mag_hz, 1.0, 2);
-      const bool keep = !write_dir.empty() && seed == 1;
+      const bool keep = !write_dir.empty() && seed == first_seed;
       const Run paper = run(Variant::Paper, s, keep);
       const Run own = run(Variant::Own, s, keep);
       all[Variant::Paper].push_back(eval::compute_metrics(paper.series, s.truth, scored(s)));
@@ -189,6 +205,7 @@ int main(int argc, char** argv) {
       so.noise_scale = k;
       so.synthetic = synthetic;
       so.transport_s = transport_ms * 1e-3;
+      so.link_latency_s = link_ms * 1e-3;
       const auto s = bench::make_scenario("rig", so);
       const auto mp = eval::compute_metrics(run(Variant::Paper, s, false).series, s.truth, scored(s));
       const auto mo = eval::compute_metrics(run(Variant::Own, s, false).series, s.truth, scored(s));

@@ -1,18 +1,31 @@
 #include "flydar/rate_estimator/timing_calibrator.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "flydar/common/frames.hpp"
 
 namespace flydar::rate {
 
-TimingCalibrator::TimingCalibrator(const TimingCalibratorConfig& config) : config_(config) {}
+TimingCalibrator::TimingCalibrator(const TimingCalibratorConfig& config) : config_(config) { start_run(); }
 
 void TimingCalibrator::reset() { *this = TimingCalibrator(config_); }
 
+double TimingCalibrator::offset_s(double prior_var) const {
+  return total_info_ > 0 ? total_weighted_ / (1.0 / prior_var + total_info_) : 0.0;
+}
+
 double TimingCalibrator::variance_s2(double prior_var) const {
   return total_info_ > 0 ? 1.0 / (1.0 / prior_var + total_info_) : prior_var;
+}
+
+void TimingCalibrator::start_run() {
+  run_.clear();
+  run_head_ = 0;
+  run_count_ = 0;
+  run_w_ = run_w2_ = 0;
+  next_evaluation_ = static_cast<std::size_t>(std::max(config_.evaluate_every, 1));
 }
 
 void TimingCalibrator::on_gyro(double /*t*/, double dt, double w, bool trusted, const PhaseOf& phase_of) {
@@ -23,8 +36,7 @@ void TimingCalibrator::on_gyro(double /*t*/, double dt, double w, bool trusted, 
   if (!in_run_) {
     in_run_ = true;
     heading_ = 0;
-    run_.clear();
-    run_head_ = 0;
+    start_run();
   } else {
     heading_ += w * dt;  // w: the mean rate over the interval (PX4 integrates the gyro)
   }
@@ -32,13 +44,18 @@ void TimingCalibrator::on_gyro(double /*t*/, double dt, double w, bool trusted, 
 }
 
 void TimingCalibrator::on_mag(double t, double age, double mx, double my, double w, double model_range,
-                              const PhaseOf& phase_of) {
+                              double model_shift, const PhaseOf& phase_of) {
   if (!in_run_) return;
-  if (run_.empty()) run_range_ = model_range;
-  if (model_range < 0.8 * run_range_) {
-    run_.clear();  // the sample-instant model changed under this run: start it again
-    run_head_ = 0;
+  if (run_.empty()) {
     run_range_ = model_range;
+    run_shift_ = 0;
+  }
+  run_shift_ += model_shift;
+  total_shift_ += model_shift;
+  if (model_range < 0.8 * run_range_ || std::abs(run_shift_) > config_.max_model_shift_s) {
+    start_run();  // the sample-instant model changed under this run: start it again
+    run_range_ = model_range;
+    run_shift_ = 0;
   }
   // Gyro heading at the sample's model instant (the rate over this interval is g_).
   const Sample s{t, age, mx, my, w, heading_ - g_ * age};
@@ -48,7 +65,23 @@ void TimingCalibrator::on_mag(double t, double age, double mx, double my, double
     run_[run_head_] = s;
     run_head_ = (run_head_ + 1) % run_.size();
   }
-  if (run_.size() % static_cast<std::size_t>(config_.evaluate_every) == 0) combine(phase_of);
+  run_w_ += w;
+  run_w2_ += w * w;
+  const double nw = static_cast<double>(run_count_ + 1);
+  const double spread2 = run_w2_ / nw - (run_w_ / nw) * (run_w_ / nw);
+  if (run_.size() > 1 && t - run_[run_head_].t >= config_.max_run_s &&
+      spread2 > config_.min_rate_spread * config_.min_rate_spread) {
+    // Long enough, and the rate changed enough in it to count: closed here and a new run begins
+    // (the gyro heading carries on).
+    end_run(phase_of);
+    in_run_ = true;
+    return;
+  }
+  if (++run_count_ >= next_evaluation_) {
+    combine(phase_of);
+    const auto full = static_cast<std::size_t>(config_.max_run_samples);
+    next_evaluation_ = std::min(2 * next_evaluation_, next_evaluation_ + full);
+  }
 }
 
 bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t head, const PhaseOf& phase_of,
@@ -59,7 +92,13 @@ bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t 
   auto at = [&](std::size_t i) -> const Sample& { return run[(head + i) % n]; };
   const double t0 = at(0).t;
   if (at(n - 1).t - t0 < config_.min_run_s) return false;
-  double a[3][3] = {}, b[3] = {}, yy = 0;
+  // Regressors: 1, t, w and, for the iron calibration's residual errors (hard iron: first harmonic
+  // of the heading, soft iron: second), cos k phi, sin k phi for k = 1..harmonics.
+  const int nh = std::clamp(config_.harmonics, 0, 4);
+  const int np = 3 + 2 * nh + (config_.motor_field ? 2 : 0);
+  Eigen::MatrixXd am = Eigen::MatrixXd::Zero(np, np);
+  Eigen::VectorXd bv = Eigen::VectorXd::Zero(np), x(np);
+  double yy = 0, sum_w = 0, sum_w2 = 0;
   double last = 0;
   bool have = false;
   std::size_t used = 0;
@@ -71,51 +110,63 @@ bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t 
     if (have) y = last + wrap_pi(y - last);  // unwrapped through the run
     last = y;
     have = true;
-    const double x[3] = {1.0, s.t - t0, s.w};
-    for (int r = 0; r < 3; ++r) {
-      b[r] += x[r] * y;
-      for (int c = 0; c < 3; ++c) a[r][c] += x[r] * x[c];
+    x(0) = 1.0;
+    x(1) = s.t - t0;
+    x(2) = s.w;
+    for (int k = 1; k <= nh; ++k) {
+      x(1 + 2 * k) = std::cos(k * phase);
+      x(2 + 2 * k) = std::sin(k * phase);
     }
+    if (config_.motor_field) {
+      x(3 + 2 * nh) = s.w * s.w * std::cos(phase);
+      x(4 + 2 * nh) = s.w * s.w * std::sin(phase);
+    }
+    am.selfadjointView<Eigen::Lower>().rankUpdate(x);
+    bv += x * y;
     yy += y * y;
+    sum_w += s.w;
+    sum_w2 += s.w * s.w;
     ++used;
   }
   if (used < 10) return false;
   const double nu = static_cast<double>(used);
-  const double mean_w = a[0][2] / nu;
-  const double var_w = a[2][2] / nu - mean_w * mean_w;
+  const double mean_w = sum_w / nu;
+  const double var_w = sum_w2 / nu - mean_w * mean_w;
   if (!(var_w > config_.min_rate_spread * config_.min_rate_spread)) return false;
-  Eigen::Matrix3d am;
-  Eigen::Vector3d bv;
-  for (int r = 0; r < 3; ++r) {
-    bv(r) = b[r];
-    for (int c = 0; c < 3; ++c) am(r, c) = a[r][c];
-  }
-  Eigen::LDLT<Eigen::Matrix3d> ldlt(am);
-  if (ldlt.info() != Eigen::Success) return false;
-  const Eigen::Vector3d p = ldlt.solve(bv);
+  am = am.selfadjointView<Eigen::Lower>();
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(am);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+  const Eigen::VectorXd p = ldlt.solve(bv);
   const double rss = std::max(yy - p.dot(bv), 0.0);
-  const double sigma2 = rss / std::max(nu - 3.0, 1.0);
-  const Eigen::Matrix3d cov = ldlt.solve(Eigen::Matrix3d::Identity()) * sigma2;
+  const double sigma2 = rss / std::max(nu - np, 1.0);
+  Eigen::VectorXd e2 = Eigen::VectorXd::Zero(np);
+  e2(2) = 1.0;
   eps = -p(2);
-  var = cov(2, 2);
+  var = ldlt.solve(e2)(2) * sigma2;
   return std::isfinite(eps) && var > 0;
 }
 
 void TimingCalibrator::refresh(const PhaseOf& phase_of) {
-  info_ = weighted_ = 0;
-  for (const Run& r : closed_) {
+  info_ = retired_info_;
+  weighted_ = retired_weighted_;
+  for (Run& r : closed_) {
     double eps = 0, var = 0;
-    if (run_estimate(r.samples, 0, phase_of, eps, var)) {
-      info_ += 1.0 / var;
-      weighted_ += eps / var;
+    if (run_estimate(r.samples, 0, phase_of, eps, var) && var < r.var) {
+      r.eps = eps;
+      r.var = var;
     }
+    info_ += 1.0 / r.var;
+    weighted_ += (r.eps - r.shift_at) / r.var;
   }
   combine(phase_of);
 }
 
 void TimingCalibrator::combine(const PhaseOf& phase_of) {
   double eps = 0, var = 0;
-  double info = info_, weighted = weighted_;
+  // Closed runs measured the offset against the sample-instant model of their time; the model has
+  // moved its instants by total_shift_ - shift_at since (an instant later by s is an age shorter
+  // by s: the offset to add grows by s).
+  double info = info_, weighted = weighted_ + total_shift_ * info_;
   if (in_run_ && run_estimate(run_, run_head_, phase_of, eps, var)) {
     info += 1.0 / var;
     weighted += eps / var;
@@ -123,6 +174,7 @@ void TimingCalibrator::combine(const PhaseOf& phase_of) {
   if (info > 0) {
     offset_ = weighted / info;
     total_info_ = info;
+    total_weighted_ = weighted;
   }
 }
 
@@ -131,17 +183,23 @@ void TimingCalibrator::end_run(const PhaseOf& phase_of) {
   double eps = 0, var = 0;
   if (run_estimate(run_, run_head_, phase_of, eps, var)) {
     info_ += 1.0 / var;
-    weighted_ += eps / var;
+    weighted_ += (eps - total_shift_) / var;
     ++runs_used_;
     // Kept (in time order) for re-evaluation with a better iron calibration later.
     Run r;
+    r.eps = eps;
+    r.var = var;
+    r.shift_at = total_shift_;
     r.samples.reserve(run_.size());
     for (std::size_t i = 0; i < run_.size(); ++i) r.samples.push_back(run_[(run_head_ + i) % run_.size()]);
     closed_.push_back(std::move(r));
-    if (static_cast<int>(closed_.size()) > config_.max_kept_runs) closed_.erase(closed_.begin());
+    if (static_cast<int>(closed_.size()) > config_.max_kept_runs) {
+      retired_info_ += 1.0 / closed_.front().var;  // no longer re-evaluated, still counted
+      retired_weighted_ += (closed_.front().eps - closed_.front().shift_at) / closed_.front().var;
+      closed_.erase(closed_.begin());
+    }
   }
-  run_.clear();
-  run_head_ = 0;
+  start_run();
   combine(phase_of);
 }
 
