@@ -33,6 +33,7 @@ services:
     restart: on-failure
   rate-estimator:
     executable: flydar-rate-estimator
+    args: [--config, "${SET_DIR}/sim/rate_estimator.yaml"]
     restart: on-failure
   imu-gateway:
     executable: flydar-imu-gateway

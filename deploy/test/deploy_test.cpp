@@ -85,6 +85,25 @@ TEST(DeploySets, SetsHoldTheirServices) {
   for (const auto& s : all.services) EXPECT_EQ(s.stop_set_on_exit, s.name == "sim") << s.name;
 }
 
+// Every configuration file a set hands to a service is accepted by that service: with --help the
+// executable loads the file (unknown keys, wrong types -> exit 2) and exits 0.
+TEST(DeploySets, EveryConfigFileASetPassesLoadsInItsService) {
+  int checked = 0;
+  for (const char* set : {"onboard.yaml", "ground.yaml", "sim-all.yaml"}) {
+    for (const auto& s : launch::load_service_set(kSource + "/deploy/sets/" + set).services) {
+      const auto it = std::find(s.args.begin(), s.args.end(), "--config");
+      if (it == s.args.end() || it + 1 == s.args.end()) continue;
+      ASSERT_TRUE(fs::exists(*(it + 1))) << set << ": " << s.name << " is given a missing " << *(it + 1);
+      auto p = run(std::string(FLYDAR_BINARY_DIR) + "/bin/" + s.executable, {"--config", *(it + 1), "--help"});
+      const auto rc = p.wait(20s);
+      ASSERT_TRUE(rc.has_value()) << s.executable << " hung";
+      EXPECT_EQ(*rc, 0) << set << ": " << s.name << " rejects " << *(it + 1) << "\n" << p.stderr_text();
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 1) << "no set passes a configuration file any more: drop or update this test";
+}
+
 // ---- Fast DDS profiles ----
 class DeployProfiles : public ::testing::Test {
  protected:
