@@ -3,7 +3,9 @@
 // so that its wall time, CPU time and peak RSS are its own.
 //
 //   bench-slam [--data DIR] [--datasets intel,aces,...] [--modes off,on] [--config FILE.yaml]
-//              [--out DIR]
+//              [--out DIR] [--seconds S]
+//   --seconds: only the first S seconds of each log (and the relations inside them), for fast
+//   iteration; the full logs are the benchmark.
 //   DIR: default $FLYDAR_DATA, else ../shared/data/slam-benchmark from the repository root.
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -19,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "flydar/carmen/reader.hpp"
 #include "flydar/common/cli.hpp"
 #include "flydar/eval/slam/metrics.hpp"
 #include "flydar/slam/config.hpp"
@@ -54,20 +57,53 @@ std::string default_data_dir() {
 }
 
 // Child: runs one dataset and prints "key value" lines to fd.
+// The first `seconds` of a log (0: all of it), as slam::run_offline() runs it.
+slam::OfflineResult run_excerpt(const std::string& log, slam::Slam& s, double seconds) {
+  if (seconds <= 0.0) return slam::run_offline(log, s);
+  slam::OfflineResult r;
+  carmen::Reader reader(log);
+  carmen::LaserRecord record;
+  std::int64_t first = 0, last = 0;
+  while (reader.next(record)) {
+    if (r.scans_read == 0) first = record.stamp_ns;
+    if (static_cast<double>(record.stamp_ns - first) * 1e-9 > seconds) break;
+    slam::Scan scan;
+    scan.stamp_ns = record.stamp_ns;
+    scan.ranges_m = std::move(record.ranges_m);
+    scan.angles_rad = std::move(record.angles_rad);
+    scan.range_max_m = record.range_max_m;
+    if (record.odometry) scan.odometry = slam::Rigid2{record.odometry->x, record.odometry->y, record.odometry->theta};
+    last = std::max(last, scan.stamp_ns);
+    s.add_scan(scan);
+    ++r.scans_read;
+  }
+  s.finish();
+  r.trajectory = slam::to_stamped(s.trajectory());
+  r.counters = s.counters();
+  r.data_duration_s = static_cast<double>(last - first) * 1e-9;
+  return r;
+}
+
 void run_child(const Dataset& d, const std::string& dir, bool odometry, const slam::SlamConfig& base,
-               const std::string& out_dir, int fd) {
+               const std::string& out_dir, double seconds, int fd) {
   slam::SlamConfig config = base;
   config.use_odometry = odometry;
   slam::Slam s(config);
-  const auto r = slam::run_offline(dir + "/" + d.log, s);
-  const auto relations = eval::slam::read_relations(dir + "/" + d.relations);
+  const auto r = run_excerpt(dir + "/" + d.log, s, seconds);
+  auto relations = eval::slam::read_relations(dir + "/" + d.relations);
+  if (seconds > 0.0 && !r.trajectory.empty()) {
+    const std::int64_t end = r.trajectory.back().stamp_ns + 1'000'000;
+    std::erase_if(relations, [&](const eval::slam::Relation& x) { return x.t1_ns > end || x.t2_ns > end; });
+  }
   const auto m = eval::slam::relation_metric(r.trajectory, relations);
   std::ostringstream o;
   o << "t " << m.translation_m.mean << " ts " << m.translation_m.std << " r " << m.rotation_deg.mean << " rs "
     << m.rotation_deg.std << " n " << m.relations << " missing " << m.missing << " dur " << r.data_duration_s
     << " scans " << r.scans_read << " accepted " << r.counters.scans_accepted << " nodes " << r.counters.nodes
     << " submaps " << r.counters.submaps << " loops " << r.counters.loop_closures << " searches "
-    << r.counters.loop_searches << "\n";
+    << r.counters.loop_searches << " weak " << r.counters.weak_matches << " odom_distrusted " << r.counters.odometry_distrusted
+    << " matcher_builds " << s.graph().stats().matcher_builds << "\n";
+  std::fprintf(stderr, "%s %s: %s", d.name.c_str(), odometry ? "on" : "off", o.str().c_str());
   if (!out_dir.empty()) {
     const std::string stem = out_dir + "/" + d.name + (odometry ? "-odom" : "-noodom");
     slam::write_tum(stem + ".tum", r.trajectory);
@@ -89,11 +125,13 @@ int main(int argc, char** argv) {
     CLI::App app{"SLAM benchmark on the Kümmerle et al. 2009 datasets, beside Cartographer"};
     std::string data = default_data_dir(), datasets = "intel,aces,mit-csail,fr079,fr-clinic", modes = "off,on";
     std::string config_path, out_dir;
+    double seconds = 0.0;
     app.add_option("--data", data, "benchmark folder")->capture_default_str();
     app.add_option("--datasets", datasets, "comma-separated names")->capture_default_str();
     app.add_option("--modes", modes, "odometry modes: off, on or off,on")->capture_default_str();
     app.add_option("--config", config_path, "SLAM configuration YAML (default: built-in defaults)");
     app.add_option("--out", out_dir, "folder for trajectories (TUM) and map pictures (PNG)");
+    app.add_option("--seconds", seconds, "only the first S seconds of each log (0: all)")->check(CLI::NonNegativeNumber);
     if (auto rc = cli::parse(app, argc, argv)) return *rc;
     slam::SlamConfig config;
     if (!config_path.empty()) config = slam::load_slam_config_file(config_path);
@@ -119,7 +157,7 @@ int main(int argc, char** argv) {
         if (pid == 0) {
           ::close(fds[0]);
           try {
-            run_child(d, data, odom, config, out_dir, fds[1]);
+            run_child(d, data, odom, config, out_dir, seconds, fds[1]);
           } catch (const std::exception& e) {
             std::fprintf(stderr, "bench-slam: %s: %s\n", d.name.c_str(), e.what());
             std::_Exit(2);

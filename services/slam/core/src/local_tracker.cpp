@@ -23,23 +23,80 @@ PointCloud transform(const Rigid2& T, const PointCloud& points) {
 LocalTracker::LocalTracker(const SlamConfig& config)
     : config_(config),
       submaps_(config.resolution_m, config.scans_per_submap, static_cast<float>(config.hit_probability),
-               static_cast<float>(config.miss_probability), config.branch_depth) {}
+               static_cast<float>(config.miss_probability)) {}
 
-Rigid2 LocalTracker::predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const {
-  if (!have_pose_) return Rigid2::identity();
-  if (odometry && last_odometry_) return last_pose_ * (last_odometry_->inverse() * *odometry);
-  // Constant velocity per scan: the mean motion between consecutive scans over the last
-  // `velocity_scans` scans. Per scan rather than per second because some logs stamp their scans in
-  // bursts (Intel: several scans a millisecond apart, then a gap) while the scans themselves come
-  // at a steady rate. No extrapolation across a gap in the data.
+Rigid2 LocalTracker::extrapolate(std::int64_t stamp_ns) const {
+  // Constant velocity: the mean motion between consecutive scans over the last `velocity_scans`
+  // scans, per elapsed time when the stamps are regular, else per scan (some logs stamp their scans
+  // in bursts, Intel: several a millisecond apart then a gap, while the scans themselves come at a
+  // steady rate). No extrapolation across a gap in the data.
   if (config_.velocity_scans <= 0 || history_.size() < 2) return last_pose_;
-  if (ns_to_s(stamp_ns - last_stamp_ns_) > config_.velocity_max_gap_s) return last_pose_;
+  const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
+  if (dt > config_.velocity_max_gap_s) return last_pose_;
   const std::size_t k = std::min(history_.size() - 1, static_cast<std::size_t>(config_.velocity_scans));
-  const auto& from = history_[history_.size() - 1 - k];
-  if (ns_to_s(last_stamp_ns_ - from.first) > config_.velocity_max_gap_s * static_cast<double>(k)) return last_pose_;
-  const Rigid2 delta = from.second.inverse() * last_pose_;
-  const double f = 1.0 / static_cast<double>(k);
+  const std::size_t first = history_.size() - 1 - k;
+  const double span = ns_to_s(last_stamp_ns_ - history_[first].first);
+  if (span > config_.velocity_max_gap_s * static_cast<double>(k)) return last_pose_;
+  double f = 1.0 / static_cast<double>(k);
+  if (config_.velocity_per_time && span > 0.0) {
+    bool burst = dt < config_.velocity_burst_s;
+    for (std::size_t i = first; i + 1 < history_.size(); ++i) {
+      burst |= ns_to_s(history_[i + 1].first - history_[i].first) < config_.velocity_burst_s;
+    }
+    if (!burst) {
+      const double ratio = std::clamp(dt * static_cast<double>(k) / span, 1.0 / config_.velocity_time_ratio_max,
+                                      config_.velocity_time_ratio_max);
+      f *= ratio;
+    }
+  }
+  f *= config_.velocity_gain;
+  const Rigid2 delta = history_[first].second.inverse() * last_pose_;
   return last_pose_ * Rigid2{delta.x * f, delta.y * f, delta.theta * f};
+}
+
+LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const {
+  Prediction p;
+  p.search.min_angular_step_rad = config_.correlative_min_angular_step_rad;
+  p.search.min_score = kMinProbability;
+  const Rigid2 extrapolated = have_pose_ ? extrapolate(stamp_ns) : Rigid2::identity();
+  double odometry_gap_m = 0.0;
+  if (have_pose_ && odometry && last_odometry_) {
+    const Rigid2 d = last_odometry_->inverse() * *odometry;
+    const Rigid2 from_odometry = last_pose_ * d;
+    const Rigid2 disagreement = extrapolated.inverse() * from_odometry;
+    if (disagreement.norm() <= config_.odometry_max_disagreement_m &&
+        std::abs(disagreement.theta) <= config_.odometry_max_disagreement_rad) {
+      // The odometry delta, trusted: a small window around it.
+      p.pose = from_odometry;
+      p.search.linear_window_m = std::min(config_.odometry_linear_window_m + config_.odometry_linear_window_per_m * d.norm(),
+                                          config_.correlative_linear_window_max_m);
+      p.search.angular_window_rad =
+          std::min(config_.odometry_angular_window_rad + config_.odometry_angular_window_per_rad * std::abs(d.theta),
+                   config_.correlative_angular_window_max_rad);
+      p.search.translation_cost = config_.odometry_translation_cost;
+      p.search.rotation_cost = config_.odometry_rotation_cost;
+      p.refine_translation_weight = config_.odometry_refine_translation_weight;
+      p.refine_rotation_weight = config_.odometry_refine_rotation_weight;
+      p.prior_on_angle = config_.odometry_refine_rotation_weight > 0.0;
+      return p;
+    }
+    p.odometry_distrusted = true;
+    odometry_gap_m = disagreement.norm() + config_.odometry_linear_window_m;
+  }
+  p.pose = extrapolated;
+  // The window grows with the time since the previous scan.
+  const double dt = have_pose_ ? ns_to_s(stamp_ns - last_stamp_ns_) : 1.0;
+  p.search.linear_window_m =
+      std::min(std::max(config_.correlative_linear_window_m + config_.correlative_linear_rate_m_s * dt, odometry_gap_m),
+               config_.correlative_linear_window_max_m);
+  p.search.angular_window_rad =
+      std::min(config_.correlative_angular_window_rad + config_.correlative_angular_rate_rad_s * dt,
+               config_.correlative_angular_window_max_rad);
+  p.search.translation_cost = config_.correlative_translation_cost;
+  p.search.rotation_cost = config_.correlative_rotation_cost;
+  p.refine_translation_weight = config_.refine_translation_weight;
+  p.refine_rotation_weight = config_.refine_rotation_weight;
+  return p;
 }
 
 const FastMatcher& LocalTracker::target_matcher(const Submap& target) {
@@ -69,22 +126,13 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
     result.reject_reason = "too_few_points";
     return result;
   }
-  const Rigid2 prediction = predict(stamp_ns, odometry);
+  const Prediction predicted = predict(stamp_ns, odometry);
+  const Rigid2& prediction = predicted.pose;
   Rigid2 pose = prediction;
   if (const Submap* target = submaps_.target()) {
     const PointCloud points = adaptive_voxel_filter(data.returns, config_.match_points_min,
                                                     static_cast<float>(config_.match_voxel_max_m));
-    const double dt = have_pose_ ? ns_to_s(stamp_ns - last_stamp_ns_) : 1.0;
-    FastMatchOptions co;
-    co.linear_window_m = std::min(config_.correlative_linear_window_m + config_.correlative_linear_rate_m_s * dt,
-                                  config_.correlative_linear_window_max_m);
-    co.angular_window_rad =
-        std::min(config_.correlative_angular_window_rad + config_.correlative_angular_rate_rad_s * dt,
-                 config_.correlative_angular_window_max_rad);
-    co.min_angular_step_rad = config_.correlative_min_angular_step_rad;
-    co.translation_cost = config_.correlative_translation_cost;
-    co.rotation_cost = config_.correlative_rotation_cost;
-    co.min_score = kMinProbability;
+    const FastMatchOptions& co = predicted.search;
     Rigid2 start = prediction;
     if (co.linear_window_m > 0.0 || co.angular_window_rad > 0.0) {
       const MatchResult coarse = target_matcher(*target).match(prediction, points, co);
@@ -92,14 +140,19 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
     }
     RefineOptions ro;
     ro.occupied_weight = config_.refine_occupied_weight;
-    ro.translation_weight = config_.refine_translation_weight;
-    ro.rotation_weight = config_.refine_rotation_weight;
+    ro.translation_weight = predicted.refine_translation_weight;
+    ro.rotation_weight = predicted.refine_rotation_weight;
     ro.max_iterations = config_.refine_max_iterations;
-    // Start from the correlative result; weak prior: predicted translation, correlative angle.
-    const Rigid2 prior{prediction.x, prediction.y, start.theta};
+    // Start from the correlative result; prior: the predicted translation, and the correlative angle
+    // (or the predicted one when the prediction is trusted).
+    const Rigid2 prior{prediction.x, prediction.y, predicted.prior_on_angle ? prediction.theta : start.theta};
     const MatchResult refined = refine_match(target->grid, prior, start, points, ro);
     pose = refined.pose;
     result.score = refined.score;
+    if (refined.score < config_.local_min_score) {
+      pose = prediction;
+      result.weak_match = true;
+    }
     if (have_pose_) {
       // A match implying an impossible speed is a wrong match: reject the scan.
       const double dt_jump = std::max(ns_to_s(stamp_ns - last_stamp_ns_), 0.05);
@@ -113,6 +166,7 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   }
   result.ok = true;
   result.local_pose = pose;
+  result.odometry_distrusted = predicted.odometry_distrusted;
 
   history_.emplace_back(stamp_ns, pose);
   while (history_.size() > static_cast<std::size_t>(std::max(config_.velocity_scans, 1)) + 1) history_.pop_front();

@@ -31,10 +31,30 @@ bool PoseGraph::sample(GraphSubmap& s) {
   return false;
 }
 
+const FastMatcher& PoseGraph::matcher_of(int si) {
+  GraphSubmap& gs = submaps_[si];
+  gs.last_use = ++use_clock_;
+  if (gs.matcher) return *gs.matcher;
+  gs.matcher = std::make_unique<FastMatcher>(gs.submap->grid, config_.branch_depth);
+  matcher_bytes_ += gs.matcher->memory_bytes();
+  ++stats_.matcher_builds;
+  const auto budget = static_cast<std::size_t>(config_.loop_matcher_cache_mb * 1024.0 * 1024.0);
+  while (matcher_bytes_ > budget) {
+    GraphSubmap* oldest = nullptr;
+    for (auto& other : submaps_) {
+      if (other.matcher && &other != &gs && (!oldest || other.last_use < oldest->last_use)) oldest = &other;
+    }
+    if (!oldest) break;  // only this one: kept even if over budget
+    matcher_bytes_ -= oldest->matcher->memory_bytes();
+    oldest->matcher.reset();
+  }
+  return *gs.matcher;
+}
+
 bool PoseGraph::search(int node_index, int submap_index_) {
   GraphSubmap& gs = submaps_[submap_index_];
   const GraphNode& node = nodes_[node_index];
-  if (!gs.submap->finished || !gs.submap->matcher) return false;
+  if (!gs.submap->finished) return false;
   if ((gs.global_pose.inverse() * node.global_pose).norm() > config_.loop_max_distance_m) return false;
   if (!sample(gs)) return false;
   ++stats_.loop_searches;
@@ -45,7 +65,7 @@ bool PoseGraph::search(int node_index, int submap_index_) {
   fo.angular_window_rad = config_.loop_angular_window_rad;
   fo.min_score = config_.loop_min_score;
   fo.min_angular_step_rad = config_.loop_min_angular_step_rad;
-  const MatchResult coarse = gs.submap->matcher->match(guess, node.loop_points, fo);
+  const MatchResult coarse = matcher_of(submap_index_).match(guess, node.loop_points, fo);
   if (!coarse.ok) return false;
   RefineOptions ro;
   ro.occupied_weight = 20.0;
@@ -168,7 +188,7 @@ std::size_t PoseGraph::memory_bytes() const {
                                      sizeof(Eigen::Vector2f);
   }
   for (const auto& s : submaps_) {
-    bytes += s.submap->grid.memory_bytes() + (s.submap->matcher ? s.submap->matcher->memory_bytes() : 0);
+    bytes += s.submap->grid.memory_bytes() + (s.matcher ? s.matcher->memory_bytes() : 0);
   }
   return bytes;
 }

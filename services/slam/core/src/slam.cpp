@@ -56,9 +56,14 @@ ScanResult Slam::add_scan(const Scan& scan) {
   if (static_cast<int>(prepared.data.returns.size()) < config_.scan_points_min) return reject("too_few_points");
 
   if (have_stamp_ && ns_to_s(scan.stamp_ns - last_stamp_ns_) > 10.0) ++counters_.time_gaps;
-  const std::optional<Rigid2> odometry = checked_odometry(scan);
+  std::optional<Rigid2> odometry = checked_odometry(scan);
   LocalResult local = tracker_.add(scan.stamp_ns, prepared.data, odometry);
   if (!local.ok) return reject(local.reject_reason);
+  if (local.weak_match) ++counters_.weak_matches;
+  if (local.odometry_distrusted) {
+    ++counters_.odometry_distrusted;
+    odometry.reset();  // no odometry constraint across it in the graph
+  }
   have_stamp_ = true;
   last_stamp_ns_ = scan.stamp_ns;
 

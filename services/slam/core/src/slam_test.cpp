@@ -139,6 +139,28 @@ TEST(Slam, IgnoresJumpingOdometry) {
   EXPECT_EQ(slam.counters().odometry_ignored, 2u);
 }
 
+TEST(Slam, DistrustsOdometryThatDisagreesWithTheMotionSoFar) {
+  // A plausible-speed jump (0.8 m in 0.2 s, as MIT CSAIL's odometry has) while the scans say the
+  // sensor stands still: the scan is matched around the extrapolation, not the odometry.
+  SlamConfig config;
+  config.use_odometry = true;
+  Slam slam(config);
+  std::int64_t t = 1'000'000'000;
+  for (int i = 0; i < 5; ++i, t += 200'000'000) {
+    Scan s = simple_scan(t);
+    s.odometry = Rigid2{0.0, 0.0, 0.0};
+    ASSERT_TRUE(slam.add_scan(s).accepted);
+  }
+  Scan jump = simple_scan(t);
+  jump.odometry = Rigid2{0.8, 0.0, 0.0};
+  const ScanResult r = slam.add_scan(jump);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_NEAR(r.pose.x, 0.0, 0.02);
+  EXPECT_NEAR(r.pose.y, 0.0, 0.02);
+  EXPECT_EQ(slam.counters().odometry_distrusted, 1u);
+  EXPECT_EQ(slam.counters().odometry_ignored, 0u);  // not an impossible speed
+}
+
 TEST(Slam, TrajectoryHasOnePosePerAcceptedScanWithItsStamp) {
   Slam slam;
   for (int i = 0; i < 5; ++i) slam.add_scan(simple_scan(1'000'000'000 + i * 100'000'000LL));

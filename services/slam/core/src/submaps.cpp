@@ -3,10 +3,9 @@
 namespace flydar::slam {
 
 ActiveSubmaps::ActiveSubmaps(double resolution_m, int scans_per_submap, float hit_probability,
-                             float miss_probability, int branch_depth)
+                             float miss_probability)
     : resolution_(resolution_m),
       scans_per_submap_(scans_per_submap),
-      branch_depth_(branch_depth),
       inserter_(hit_probability, miss_probability) {}
 
 std::shared_ptr<Submap> ActiveSubmaps::insert(const Eigen::Vector2f& origin, const PointCloud& returns,
@@ -23,7 +22,6 @@ std::shared_ptr<Submap> ActiveSubmaps::insert(const Eigen::Vector2f& origin, con
   if (active_.front()->num_scans >= 2 * scans_per_submap_) {
     finished = active_.front();
     finished->grid.crop_to_known();
-    finished->matcher = std::make_unique<FastMatcher>(finished->grid, branch_depth_);
     finished->finished = true;
     active_.erase(active_.begin());
   }

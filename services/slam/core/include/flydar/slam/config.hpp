@@ -36,6 +36,14 @@ struct SlamConfig {
   // (per scan, not per second: Intel stamps come in bursts; its scans do not).
   int velocity_scans = 3;
   double velocity_max_gap_s = 1.0;
+  // Per elapsed time instead of per scan when the stamps are regular: no interval among the last
+  // scans and the current one below `velocity_burst_s` (Intel's bursts are ~1 ms apart; ACES's
+  // real, irregular intervals 0.08-0.24 s). The ratio of the current interval to the mean one is
+  // clamped to [1 / velocity_time_ratio_max, velocity_time_ratio_max].
+  bool velocity_per_time = true;
+  double velocity_burst_s = 0.02;
+  double velocity_time_ratio_max = 3.0;
+  double velocity_gain = 1.0;  // the extrapolated motion is scaled by this (< 1 damps a runaway)
   // Branch and bound, so wide windows are cheap: they absorb scans logged out of order (Intel) and
   // large motions between scans (MIT CSAIL, Freiburg hospital).
   double correlative_linear_window_m = 0.5;
@@ -57,6 +65,26 @@ struct SlamConfig {
   double refine_translation_weight = 1.0;   // pull towards the predicted translation
   double refine_rotation_weight = 1.0;      // pull towards the correlative angle
   int refine_max_iterations = 20;
+  // A match whose refined score (mean probability of its points) is below this is not trusted: the
+  // scan keeps the prediction (counted as "weak_matches"; 0: off).
+  double local_min_score = 0.0;
+  // With odometry the prediction is the odometry delta, trusted: the search window is small around
+  // it and grows with the odometry's motion (base + per_m * |translation|, base + per_rad * |rotation|,
+  // capped by the windows' maxima above), the priors are stronger.
+  double odometry_linear_window_m = 0.5;
+  double odometry_linear_window_per_m = 0.0;
+  double odometry_angular_window_rad = 0.35;
+  double odometry_angular_window_per_rad = 0.0;
+  double odometry_translation_cost = 1.0;
+  double odometry_rotation_cost = 1.0;
+  double odometry_refine_translation_weight = 1.0;
+  double odometry_refine_rotation_weight = 1.0;  // pull towards the odometry's angle (0: the correlative one)
+  // Odometry that disagrees with the constant-velocity extrapolation by more than this (a jump of
+  // the odometry, MIT CSAIL: 0.85 m in one 0.2 s step) is not trusted for this scan: the search is
+  // centred on the extrapolation, with the window of the no-odometry mode widened to reach the
+  // odometry's prediction, and the pose graph gets no odometry constraint across it.
+  double odometry_max_disagreement_m = 0.3;
+  double odometry_max_disagreement_rad = 0.35;
   double max_speed_m_s = 10.0;        // a match implying more is a "huge jump": rejected and counted
   double max_turn_rate_rad_s = 20.0;
 
@@ -70,7 +98,10 @@ struct SlamConfig {
   double loop_sampling_ratio = 0.1;   // fraction of (node, submap) pairs searched
   double loop_translation_weight = 200.0;
   double loop_rotation_weight = 800.0;
-  double loop_huber_scale = 50.0;   // Huber loss on loop closures (weighted residual units; 0: none)
+  double loop_huber_scale = 50.0;
+  // Branch-and-bound grids of finished submaps (7 levels of one byte a cell) are built when a search
+  // needs them and kept in a cache of at most this size; the least recently used are dropped first.
+  double loop_matcher_cache_mb = 80.0;   // Huber loss on loop closures (weighted residual units; 0: none)
 
   // ---- pose graph
   int optimize_every_n_nodes = 90;

@@ -27,6 +27,8 @@ struct NodeInfo {
 struct LocalResult {
   bool ok = false;
   std::string reject_reason;  // when !ok: "huge_jump", "too_few_points"
+  bool weak_match = false;    // the match scored below local_min_score: the prediction was kept
+  bool odometry_distrusted = false;  // the odometry disagreed with the motion so far: not used
   Rigid2 local_pose;
   double score = 0.0;         // mean probability of the matched points (0 before the first submap)
   std::optional<NodeInfo> node;
@@ -39,7 +41,17 @@ class LocalTracker {
   LocalResult add(std::int64_t stamp_ns, const RangeData& data, const std::optional<Rigid2>& odometry);
 
  private:
-  Rigid2 predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const;
+  // The prediction and how far the search may stray from it.
+  struct Prediction {
+    Rigid2 pose;
+    FastMatchOptions search;
+    double refine_translation_weight = 0.0;
+    double refine_rotation_weight = 0.0;
+    bool prior_on_angle = false;  // refinement pulls towards the predicted angle, not the correlative one
+    bool odometry_distrusted = false;
+  };
+  Prediction predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const;
+  Rigid2 extrapolate(std::int64_t stamp_ns) const;
   bool motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const;
   const FastMatcher& target_matcher(const Submap& target);
 

@@ -32,12 +32,15 @@ struct GraphSubmap {
   std::vector<int> nodes;  // nodes inserted into it
   int search_pulses = 0;   // loop-closure sampling
   int searches = 0;
+  std::unique_ptr<FastMatcher> matcher;  // branch-and-bound grids, while cached
+  std::uint64_t last_use = 0;
 };
 
 struct PoseGraphStats {
   std::uint64_t loop_searches = 0;
   std::uint64_t loop_closures = 0;
   std::uint64_t optimizations = 0;
+  std::uint64_t matcher_builds = 0;  // branch-and-bound grids built (again, after eviction)
 };
 
 class PoseGraph {
@@ -59,6 +62,8 @@ class PoseGraph {
   int submap_index(const Submap* submap) const;
   bool sample(GraphSubmap& s);
   bool search(int node, int submap);
+  // The branch-and-bound grids of a finished submap, from the bounded cache.
+  const FastMatcher& matcher_of(int submap);
 
   SlamConfig config_;
   std::vector<GraphNode> nodes_;
@@ -67,6 +72,8 @@ class PoseGraph {
   int nodes_since_optimization_ = 0;
   bool loops_since_optimization_ = false;
   PoseGraphStats stats_;
+  std::size_t matcher_bytes_ = 0;
+  std::uint64_t use_clock_ = 0;
 };
 
 }  // namespace flydar::slam

@@ -47,6 +47,8 @@ struct SlamCounters {
   std::map<std::string, std::uint64_t> points_dropped;  // non_finite, too_near, too_far
   std::uint64_t odometry_ignored = 0;  // invalid or jumping odometry
   std::uint64_t time_gaps = 0;         // gaps over 10 s (accepted)
+  std::uint64_t odometry_distrusted = 0;  // odometry disagreeing with the motion so far: not used
+  std::uint64_t weak_matches = 0;      // matches below local_min_score: the prediction was kept
   std::uint64_t nodes = 0;
   std::uint64_t submaps = 0;
   std::uint64_t loop_searches = 0;

@@ -2,8 +2,8 @@
 // Local submaps (Hess et al., ICRA 2016, section IV): probability grids in the local frame, axis
 // aligned, each built from 2 N consecutive scans. Two are active at a time, offset by N scans:
 // every scan is inserted into both, the older one (more complete) is the matching target, and
-// when it has 2 N scans it is finished (never changes again, gets its branch-and-bound grids) and
-// the next one is started.
+// when it has 2 N scans it is finished (never changes again) and the next one is started. The
+// branch-and-bound grids of finished submaps for loop closure live in the pose graph's bounded cache.
 #include <memory>
 #include <vector>
 
@@ -22,13 +22,11 @@ struct Submap {
   ProbabilityGrid grid;
   int num_scans = 0;
   bool finished = false;
-  std::unique_ptr<FastMatcher> matcher;  // built when finished
 };
 
 class ActiveSubmaps {
  public:
-  ActiveSubmaps(double resolution_m, int scans_per_submap, float hit_probability, float miss_probability,
-                int branch_depth);
+  ActiveSubmaps(double resolution_m, int scans_per_submap, float hit_probability, float miss_probability);
   // Inserts a scan (points in the local frame). Returns a submap finished by this insertion, if any.
   std::shared_ptr<Submap> insert(const Eigen::Vector2f& origin, const PointCloud& returns, const PointCloud& misses);
   // The matching target (nullptr before the first insertion).
@@ -40,7 +38,6 @@ class ActiveSubmaps {
  private:
   double resolution_;
   int scans_per_submap_;
-  int branch_depth_;
   RangeInserter inserter_;
   std::vector<std::shared_ptr<Submap>> active_;
   std::vector<std::shared_ptr<Submap>> last_inserted_;
