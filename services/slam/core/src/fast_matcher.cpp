@@ -14,13 +14,16 @@ std::uint8_t to_byte(float p, float floor) {
 
 }  // namespace
 
-FastMatcher::FastMatcher(const ProbabilityGrid& grid, int depth, float floor)
+FastMatcher::FastMatcher(const ProbabilityGrid& grid, int depth, float floor, float unknown)
     : resolution_(grid.resolution()), floor_(std::clamp(floor, kMinProbability, kMaxProbability - 0.01f)), origin_(grid.origin()), width_(grid.width()), height_(grid.height()) {
   Level base;
   base.width = width_;
   base.height = height_;
   base.cells.resize(static_cast<std::size_t>(width_) * height_);
-  for (std::size_t i = 0; i < base.cells.size(); ++i) base.cells[i] = to_byte(value_to_probability(grid.values()[i]), floor_);
+  for (std::size_t i = 0; i < base.cells.size(); ++i) {
+    const std::uint16_t v = grid.values()[i];
+    base.cells[i] = to_byte(v == kUnknownValue ? unknown : value_to_probability(v), floor_);
+  }
   levels_.push_back(std::move(base));
   // Level h from level h-1: max of four blocks of 2^(h-1) cells (a block starting at x covers
   // cells x .. x + 2^h - 1, so the grid grows by 2^(h-1) on the low side).

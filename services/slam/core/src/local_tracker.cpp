@@ -66,24 +66,15 @@ LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std:
     const Rigid2 disagreement = extrapolated.inverse() * from_odometry;
     if (disagreement.norm() <= config_.odometry_max_disagreement_m &&
         std::abs(disagreement.theta) <= config_.odometry_max_disagreement_rad) {
-      // The odometry delta, trusted: a small window around it.
-      p.pose = from_odometry;
-      p.search.linear_window_m = std::min(config_.odometry_linear_window_m + config_.odometry_linear_window_per_m * d.norm(),
-                                          config_.correlative_linear_window_max_m);
-      p.search.angular_window_rad =
-          std::min(config_.odometry_angular_window_rad + config_.odometry_angular_window_per_rad * std::abs(d.theta),
-                   config_.correlative_angular_window_max_rad);
-      p.search.translation_cost = config_.odometry_translation_cost;
-      p.search.rotation_cost = config_.odometry_rotation_cost;
-      p.refine_translation_weight = config_.odometry_refine_translation_weight;
-      p.refine_rotation_weight = config_.odometry_refine_rotation_weight;
-      p.prior_on_angle = config_.odometry_refine_rotation_weight > 0.0;
-      return p;
+      p.pose = from_odometry;  // the odometry delta, trusted
+      p.trusted_odometry = true;
+    } else {
+      // Not trusted: search around the extrapolation, in a window that reaches the odometry's pose.
+      p.odometry_distrusted = true;
+      odometry_gap_m = disagreement.norm() + config_.correlative_linear_window_m;
     }
-    p.odometry_distrusted = true;
-    odometry_gap_m = disagreement.norm() + config_.odometry_linear_window_m;
   }
-  p.pose = extrapolated;
+  if (!p.trusted_odometry) p.pose = extrapolated;
   // The window grows with the time since the previous scan.
   const double dt = have_pose_ ? ns_to_s(stamp_ns - last_stamp_ns_) : 1.0;
   p.search.linear_window_m =
@@ -92,10 +83,12 @@ LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std:
   p.search.angular_window_rad =
       std::min(config_.correlative_angular_window_rad + config_.correlative_angular_rate_rad_s * dt,
                config_.correlative_angular_window_max_rad);
-  p.search.translation_cost = config_.correlative_translation_cost;
-  p.search.rotation_cost = config_.correlative_rotation_cost;
-  p.refine_translation_weight = config_.refine_translation_weight;
-  p.refine_rotation_weight = config_.refine_rotation_weight;
+  // Odometry and extrapolation disagreeing: either may be right, the prior is scaled down.
+  const double prior_scale = p.odometry_distrusted ? config_.odometry_disagreement_prior_scale : 1.0;
+  p.search.translation_cost = prior_scale * config_.correlative_translation_cost;
+  p.search.rotation_cost = prior_scale * config_.correlative_rotation_cost;
+  p.refine_translation_weight = prior_scale * config_.refine_translation_weight;
+  p.refine_rotation_weight = prior_scale * config_.refine_rotation_weight;
   return p;
 }
 
@@ -106,7 +99,8 @@ const FastMatcher& LocalTracker::target_matcher(const Submap& target) {
   if (!matcher_ || matcher_target_ != &target ||
       target.num_scans - matcher_scans_ >= std::max(config_.local_matcher_rebuild_nodes, 1)) {
     matcher_ = std::make_unique<FastMatcher>(target.grid, config_.local_branch_depth,
-                                             static_cast<float>(config_.local_score_floor));
+                                             static_cast<float>(config_.local_score_floor),
+                                             static_cast<float>(config_.local_unknown_probability));
     matcher_target_ = &target;
     matcher_scans_ = target.num_scans;
   }
@@ -143,9 +137,9 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
     ro.translation_weight = predicted.refine_translation_weight;
     ro.rotation_weight = predicted.refine_rotation_weight;
     ro.max_iterations = config_.refine_max_iterations;
-    // Start from the correlative result; prior: the predicted translation, and the correlative angle
-    // (or the predicted one when the prediction is trusted).
-    const Rigid2 prior{prediction.x, prediction.y, predicted.prior_on_angle ? prediction.theta : start.theta};
+    ro.unknown_probability = static_cast<float>(config_.local_unknown_probability);
+    // Start from the correlative result; prior: the predicted translation, the correlative angle.
+    const Rigid2 prior{prediction.x, prediction.y, start.theta};
     const MatchResult refined = refine_match(target->grid, prior, start, points, ro);
     pose = refined.pose;
     result.score = refined.score;

@@ -22,7 +22,8 @@ inline void cubic_weights(double t, double w[4], double dw[4]) {
 
 }  // namespace
 
-float interpolate_probability(const ProbabilityGrid& grid, double x, double y, double* dpdx, double* dpdy) {
+float interpolate_probability(const ProbabilityGrid& grid, double x, double y, double* dpdx, double* dpdy,
+                              float unknown) {
   const double inv = 1.0 / grid.resolution();
   // Continuous coordinates with samples at integer positions (cell centres).
   const double u = (x - grid.origin().x()) * inv - 0.5, v = (y - grid.origin().y()) * inv - 0.5;
@@ -38,7 +39,8 @@ float interpolate_probability(const ProbabilityGrid& grid, double x, double y, d
     double row = 0.0, drow = 0.0;
     for (int i = 0; i < 4; ++i) {
       const int cx = iu - 1 + i, cy = iv - 1 + j;
-      const double p = inside ? table[grid.values()[grid.index(cx, cy)]] : grid.probability(cx, cy);
+      const std::uint16_t value = inside ? grid.values()[grid.index(cx, cy)] : grid.value(cx, cy);
+      const double p = value == kUnknownValue ? double{unknown} : double{table[value]};
       row += wu[i] * p;
       drow += dwu[i] * p;
     }
@@ -70,7 +72,8 @@ MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const
       const double px = p.x(), py = p.y();
       const double wx = c * px - sn * py + pose.x, wy = sn * px + c * py + pose.y;
       double gx = 0.0, gy = 0.0;
-      const double prob = interpolate_probability(grid, wx, wy, H ? &gx : nullptr, H ? &gy : nullptr);
+      const double prob =
+          interpolate_probability(grid, wx, wy, H ? &gx : nullptr, H ? &gy : nullptr, options.unknown_probability);
       const double r = s * (1.0 - prob);
       cost += r * r;
       if (H) {
@@ -118,7 +121,7 @@ MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const
   double sum = 0.0;
   for (const auto& p : points) {
     const Eigen::Vector2d w = result.pose * p.cast<double>();
-    sum += static_cast<double>(interpolate_probability(grid, w.x(), w.y()));
+    sum += static_cast<double>(interpolate_probability(grid, w.x(), w.y(), nullptr, nullptr, options.unknown_probability));
   }
   result.score = sum / static_cast<double>(points.size());
   result.ok = true;

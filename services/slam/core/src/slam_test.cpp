@@ -32,7 +32,15 @@ std::vector<Rigid2> survey_path(double step_m) {
   return path;
 }
 
-TEST(Slam, MapsASimulatedRoomWithNonUniformScans) {
+struct RoomRun {
+  std::vector<Rigid2> truth;  // relative to the first pose, which defines the map frame
+  std::vector<TrajectoryPose> trajectory;
+  SlamCounters counters;
+  std::uint64_t matcher_builds = 0;
+  OccupancyMap map;
+};
+
+RoomRun run_room(double loop_matcher_cache_mb) {
   const auto world = test::make_room();
   const auto path = survey_path(0.1);
   std::mt19937 rng(42);
@@ -43,37 +51,57 @@ TEST(Slam, MapsASimulatedRoomWithNonUniformScans) {
   SlamConfig config;
   config.scans_per_submap = 40;
   config.optimize_every_n_nodes = 40;
+  config.loop_matcher_cache_mb = loop_matcher_cache_mb;
   Slam slam(config);
   std::int64_t t = 1'000'000'000;
-  // The first pose defines the map frame: express truth relative to it.
+  RoomRun run;
   const Rigid2 origin = path.front();
-  std::vector<Rigid2> truth;
   for (const auto& pose : path) {
     const Scan s = test::make_scan(world, pose, t, o, rng);
     t += 172'000'000;  // 5.8 Hz
     const ScanResult r = slam.add_scan(s);
-    ASSERT_TRUE(r.accepted) << r.reject_reason;
-    truth.push_back(origin.inverse() * pose);
+    EXPECT_TRUE(r.accepted) << r.reject_reason;
+    run.truth.push_back(origin.inverse() * pose);
   }
   slam.finish();
-  const auto trajectory = slam.trajectory();
-  ASSERT_EQ(trajectory.size(), path.size());
+  run.trajectory = slam.trajectory();
+  run.counters = slam.counters();
+  run.matcher_builds = slam.graph().stats().matcher_builds;
+  run.map = slam.map();
+  return run;
+}
+
+TEST(Slam, MapsASimulatedRoomWithNonUniformScans) {
+  const RoomRun run = run_room(SlamConfig{}.loop_matcher_cache_mb);
+  ASSERT_EQ(run.trajectory.size(), run.truth.size());
   double ss = 0.0, worst = 0.0;
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    const double e = (trajectory[i].pose.translation() - truth[i].translation()).norm();
+  for (std::size_t i = 0; i < run.truth.size(); ++i) {
+    const double e = (run.trajectory[i].pose.translation() - run.truth[i].translation()).norm();
     ss += e * e;
     worst = std::max(worst, e);
   }
-  const double rms = std::sqrt(ss / static_cast<double>(truth.size()));
-  std::printf("simulated room: %zu scans, position error RMS %.4f m, max %.4f m\n", truth.size(), rms, worst);
+  const double rms = std::sqrt(ss / static_cast<double>(run.truth.size()));
+  std::printf("simulated room: %zu scans, position error RMS %.4f m, max %.4f m\n", run.truth.size(), rms, worst);
   EXPECT_LT(rms, 0.05);   // the simulated-flight goal
   EXPECT_LT(worst, 0.25);
-  const auto c = slam.counters();
-  EXPECT_GT(c.loop_closures, 0u);
-  EXPECT_GT(c.submaps, 2u);
-  const OccupancyMap map = slam.map();
-  EXPECT_GT(map.width, 300);  // 16 m at 5 cm
-  EXPECT_LT(map.width, 400);
+  EXPECT_GT(run.counters.loop_closures, 0u);
+  EXPECT_GT(run.counters.submaps, 2u);
+  EXPECT_GT(run.map.width, 300);  // 16 m at 5 cm
+  EXPECT_LT(run.map.width, 400);
+}
+
+TEST(Slam, BoundedLoopMatcherCacheRebuildsAndGivesTheSameResult) {
+  // Cache of 0 MB: only the grids in use are kept, every other search rebuilds them. The result
+  // must be identical (the grids are a pure function of the finished submap).
+  const RoomRun big = run_room(1000.0), tiny = run_room(0.0);
+  EXPECT_GT(tiny.matcher_builds, big.matcher_builds);
+  EXPECT_LE(big.matcher_builds, big.counters.submaps);
+  ASSERT_EQ(big.trajectory.size(), tiny.trajectory.size());
+  for (std::size_t i = 0; i < big.trajectory.size(); ++i) {
+    EXPECT_EQ(big.trajectory[i].pose.x, tiny.trajectory[i].pose.x);
+    EXPECT_EQ(big.trajectory[i].pose.y, tiny.trajectory[i].pose.y);
+  }
+  EXPECT_EQ(big.counters.loop_closures, tiny.counters.loop_closures);
 }
 
 Scan simple_scan(std::int64_t stamp_ns) {

@@ -40,7 +40,7 @@ struct SlamConfig {
   // scans and the current one below `velocity_burst_s` (Intel's bursts are ~1 ms apart; ACES's
   // real, irregular intervals 0.08-0.24 s). The ratio of the current interval to the mean one is
   // clamped to [1 / velocity_time_ratio_max, velocity_time_ratio_max].
-  bool velocity_per_time = true;
+  bool velocity_per_time = false;
   double velocity_burst_s = 0.02;
   double velocity_time_ratio_max = 3.0;
   double velocity_gain = 1.0;  // the extrapolated motion is scaled by this (< 1 damps a runaway)
@@ -61,6 +61,10 @@ struct SlamConfig {
   // as loop closure; 0.5: occupied evidence only, which fixed the start of Freiburg hospital but
   // lost MIT CSAIL).
   double local_score_floor = 0.1;
+  // What never-observed cells count as in local matching (search and refinement). 0.1
+  // (kMinProbability) penalises points that fall into space the submap has not seen yet, which
+  // drags scans back into the seen part along corridors and in motion-filtered logs; 0.5 is neutral.
+  double local_unknown_probability = 0.1;
   double refine_occupied_weight = 1.0;
   double refine_translation_weight = 1.0;   // pull towards the predicted translation
   double refine_rotation_weight = 1.0;      // pull towards the correlative angle
@@ -68,23 +72,14 @@ struct SlamConfig {
   // A match whose refined score (mean probability of its points) is below this is not trusted: the
   // scan keeps the prediction (counted as "weak_matches"; 0: off).
   double local_min_score = 0.0;
-  // With odometry the prediction is the odometry delta, trusted: the search window is small around
-  // it and grows with the odometry's motion (base + per_m * |translation|, base + per_rad * |rotation|,
-  // capped by the windows' maxima above), the priors are stronger.
-  double odometry_linear_window_m = 0.5;
-  double odometry_linear_window_per_m = 0.0;
-  double odometry_angular_window_rad = 0.35;
-  double odometry_angular_window_per_rad = 0.0;
-  double odometry_translation_cost = 1.0;
-  double odometry_rotation_cost = 1.0;
-  double odometry_refine_translation_weight = 1.0;
-  double odometry_refine_rotation_weight = 1.0;  // pull towards the odometry's angle (0: the correlative one)
-  // Odometry that disagrees with the constant-velocity extrapolation by more than this (a jump of
-  // the odometry, MIT CSAIL: 0.85 m in one 0.2 s step) is not trusted for this scan: the search is
-  // centred on the extrapolation, with the window of the no-odometry mode widened to reach the
-  // odometry's prediction, and the pose graph gets no odometry constraint across it.
+  // With odometry the prediction is the odometry delta (same window and priors as without). Odometry
+  // that disagrees with the constant-velocity extrapolation by more than this (a jump of the
+  // odometry, MIT CSAIL: 0.85 m in one 0.2 s step) is not trusted for this scan: the search is
+  // centred on the extrapolation, in a window widened to reach the odometry's prediction, and the
+  // pose graph gets no odometry constraint across it.
   double odometry_max_disagreement_m = 0.3;
   double odometry_max_disagreement_rad = 0.35;
+  double odometry_disagreement_prior_scale = 1.0;  // the priors then (0: none, either may be right)
   double max_speed_m_s = 10.0;        // a match implying more is a "huge jump": rejected and counted
   double max_turn_rate_rad_s = 20.0;
 

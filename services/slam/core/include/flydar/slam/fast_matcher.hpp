@@ -32,7 +32,8 @@ class FastMatcher {
   // probability. floor = 0.5 (local matching) counts occupied evidence only: free and unknown cells
   // score alike, so a match is not dragged back into the space the submap has already observed,
   // which happens when hits (0.55) and misses (0.49) of a young submap are still barely apart.
-  FastMatcher(const ProbabilityGrid& grid, int depth, float floor = kMinProbability);
+  // Never-observed cells count as probability `unknown`.
+  FastMatcher(const ProbabilityGrid& grid, int depth, float floor = kMinProbability, float unknown = kMinProbability);
 
   // Best pose T_grid_sensor within the window around `initial`, if any scores above min_score.
   MatchResult match(const Rigid2& initial, const PointCloud& points, const FastMatchOptions& options) const;

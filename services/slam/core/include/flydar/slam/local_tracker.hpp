@@ -47,7 +47,7 @@ class LocalTracker {
     FastMatchOptions search;
     double refine_translation_weight = 0.0;
     double refine_rotation_weight = 0.0;
-    bool prior_on_angle = false;  // refinement pulls towards the predicted angle, not the correlative one
+    bool trusted_odometry = false;
     bool odometry_distrusted = false;
   };
   Prediction predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const;

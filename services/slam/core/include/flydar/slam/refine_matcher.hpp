@@ -15,11 +15,13 @@ struct RefineOptions {
   double translation_weight = 1.0;   // pull towards the prior translation, 1/m
   double rotation_weight = 1.0;      // pull towards the prior angle, 1/rad
   int max_iterations = 20;
+  float unknown_probability = kMinProbability;  // what never-observed cells count as
 };
 
 // Probability at a point (m, grid frame), bicubically interpolated, and its gradient (1/m).
+// Never-observed cells count as `unknown`.
 float interpolate_probability(const ProbabilityGrid& grid, double x, double y, double* dpdx = nullptr,
-                              double* dpdy = nullptr);
+                              double* dpdy = nullptr, float unknown = kMinProbability);
 
 // Refines `start` (T_grid_sensor); the prior is `prior`. result.score is the mean interpolated
 // probability at the final pose.
