@@ -25,18 +25,18 @@ LocalTracker::LocalTracker(const SlamConfig& config)
       submaps_(config.resolution_m, config.scans_per_submap, static_cast<float>(config.hit_probability),
                static_cast<float>(config.miss_probability)) {}
 
-Rigid2 LocalTracker::extrapolate(std::int64_t stamp_ns) const {
+std::optional<Rigid2> LocalTracker::extrapolate(std::int64_t stamp_ns) const {
   // Constant velocity: the mean motion between consecutive scans over the last `velocity_scans`
   // scans, per elapsed time when the stamps are regular, else per scan (some logs stamp their scans
   // in bursts, Intel: several a millisecond apart then a gap, while the scans themselves come at a
   // steady rate). No extrapolation across a gap in the data.
-  if (config_.velocity_scans <= 0 || history_.size() < 2) return last_pose_;
+  if (config_.velocity_scans <= 0 || history_.size() < 2) return std::nullopt;
   const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
-  if (dt > config_.velocity_max_gap_s) return last_pose_;
+  if (dt > config_.velocity_max_gap_s) return std::nullopt;
   const std::size_t k = std::min(history_.size() - 1, static_cast<std::size_t>(config_.velocity_scans));
   const std::size_t first = history_.size() - 1 - k;
   const double span = ns_to_s(last_stamp_ns_ - history_[first].first);
-  if (span > config_.velocity_max_gap_s * static_cast<double>(k)) return last_pose_;
+  if (span > config_.velocity_max_gap_s * static_cast<double>(k)) return std::nullopt;
   double f = 1.0 / static_cast<double>(k);
   if (config_.velocity_per_time && span > 0.0) {
     bool burst = dt < config_.velocity_burst_s;
@@ -58,14 +58,16 @@ LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std:
   Prediction p;
   p.search.min_angular_step_rad = config_.correlative_min_angular_step_rad;
   p.search.min_score = kMinProbability;
-  const Rigid2 extrapolated = have_pose_ ? extrapolate(stamp_ns) : Rigid2::identity();
+  const std::optional<Rigid2> extrapolation = have_pose_ ? extrapolate(stamp_ns) : std::nullopt;
+  const Rigid2 extrapolated = extrapolation ? *extrapolation : (have_pose_ ? last_pose_ : Rigid2::identity());
   double odometry_gap_m = 0.0;
   if (have_pose_ && odometry && last_odometry_) {
     const Rigid2 d = last_odometry_->inverse() * *odometry;
     const Rigid2 from_odometry = last_pose_ * d;
     const Rigid2 disagreement = extrapolated.inverse() * from_odometry;
-    if (disagreement.norm() <= config_.odometry_max_disagreement_m &&
-        std::abs(disagreement.theta) <= config_.odometry_max_disagreement_rad) {
+    // Without an extrapolation (after a gap) there is nothing to disagree with.
+    if (!extrapolation || (disagreement.norm() <= config_.odometry_max_disagreement_m &&
+                           std::abs(disagreement.theta) <= config_.odometry_max_disagreement_rad)) {
       p.pose = from_odometry;  // the odometry delta, trusted
       p.trusted_odometry = true;
     } else {
@@ -143,10 +145,6 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
     const MatchResult refined = refine_match(target->grid, prior, start, points, ro);
     pose = refined.pose;
     result.score = refined.score;
-    if (refined.score < config_.local_min_score) {
-      pose = prediction;
-      result.weak_match = true;
-    }
     if (have_pose_) {
       // A match implying an impossible speed is a wrong match: reject the scan.
       const double dt_jump = std::max(ns_to_s(stamp_ns - last_stamp_ns_), 0.05);

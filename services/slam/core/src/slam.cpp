@@ -1,5 +1,7 @@
 #include "flydar/slam/slam.hpp"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 #include "flydar/common/time.hpp"
@@ -59,7 +61,6 @@ ScanResult Slam::add_scan(const Scan& scan) {
   std::optional<Rigid2> odometry = checked_odometry(scan);
   LocalResult local = tracker_.add(scan.stamp_ns, prepared.data, odometry);
   if (!local.ok) return reject(local.reject_reason);
-  if (local.weak_match) ++counters_.weak_matches;
   if (local.odometry_distrusted) {
     ++counters_.odometry_distrusted;
     odometry.reset();  // no odometry constraint across it in the graph
@@ -100,16 +101,26 @@ std::vector<TrajectoryPose> Slam::trajectory() const {
 OccupancyMap Slam::map(double resolution_m) const {
   const double res = resolution_m > 0.0 ? resolution_m : config_.resolution_m;
   const auto& nodes = graph_.nodes();
-  Eigen::Vector2d center = nodes.empty() ? Eigen::Vector2d::Zero() : nodes.front().global_pose.translation();
-  ProbabilityGrid grid(res, center);
+  // Sized once to the bounds of every point (growing by doubling could need four times the memory).
+  Eigen::AlignedBox2d bounds;
+  std::vector<PointCloud> returns(nodes.size()), misses(nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const GraphNode& n = nodes[i];
+    bounds.extend(n.global_pose.translation());
+    returns[i].reserve(n.returns.size());
+    misses[i].reserve(n.misses.size());
+    for (const auto& p : n.returns) returns[i].push_back((n.global_pose * p.cast<double>()).cast<float>());
+    for (const auto& p : n.misses) misses[i].push_back((n.global_pose * p.cast<double>()).cast<float>());
+    for (const auto& p : returns[i]) bounds.extend(p.cast<double>());
+    for (const auto& p : misses[i]) bounds.extend(p.cast<double>());
+  }
+  const Eigen::Vector2d center = bounds.isEmpty() ? Eigen::Vector2d(0.0, 0.0) : Eigen::Vector2d(bounds.center());
+  const double extent = bounds.isEmpty() ? 0.0 : bounds.sizes().maxCoeff();
+  ProbabilityGrid grid(res, center, static_cast<int>(std::ceil(extent / res)) + 8);
   const RangeInserter inserter(static_cast<float>(config_.hit_probability),
                                static_cast<float>(config_.miss_probability));
-  for (const auto& n : nodes) {
-    PointCloud returns, misses;
-    returns.reserve(n.returns.size());
-    for (const auto& p : n.returns) returns.push_back((n.global_pose * p.cast<double>()).cast<float>());
-    for (const auto& p : n.misses) misses.push_back((n.global_pose * p.cast<double>()).cast<float>());
-    inserter.insert(n.global_pose.translation().cast<float>(), returns, misses, grid);
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    inserter.insert(nodes[i].global_pose.translation().cast<float>(), returns[i], misses[i], grid);
   }
   return to_occupancy_map(grid);
 }

@@ -69,9 +69,6 @@ struct SlamConfig {
   double refine_translation_weight = 1.0;   // pull towards the predicted translation
   double refine_rotation_weight = 1.0;      // pull towards the correlative angle
   int refine_max_iterations = 20;
-  // A match whose refined score (mean probability of its points) is below this is not trusted: the
-  // scan keeps the prediction (counted as "weak_matches"; 0: off).
-  double local_min_score = 0.0;
   // With odometry the prediction is the odometry delta (same window and priors as without). Odometry
   // that disagrees with the constant-velocity extrapolation by more than this (a jump of the
   // odometry, MIT CSAIL: 0.85 m in one 0.2 s step) is not trusted for this scan: the search is
@@ -96,7 +93,7 @@ struct SlamConfig {
   double loop_huber_scale = 50.0;
   // Branch-and-bound grids of finished submaps (7 levels of one byte a cell) are built when a search
   // needs them and kept in a cache of at most this size; the least recently used are dropped first.
-  double loop_matcher_cache_mb = 80.0;   // Huber loss on loop closures (weighted residual units; 0: none)
+  double loop_matcher_cache_mb = 40.0;   // Huber loss on loop closures (weighted residual units; 0: none)
 
   // ---- pose graph
   int optimize_every_n_nodes = 90;

@@ -27,7 +27,6 @@ struct NodeInfo {
 struct LocalResult {
   bool ok = false;
   std::string reject_reason;  // when !ok: "huge_jump", "too_few_points"
-  bool weak_match = false;    // the match scored below local_min_score: the prediction was kept
   bool odometry_distrusted = false;  // the odometry disagreed with the motion so far: not used
   Rigid2 local_pose;
   double score = 0.0;         // mean probability of the matched points (0 before the first submap)
@@ -51,7 +50,8 @@ class LocalTracker {
     bool odometry_distrusted = false;
   };
   Prediction predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const;
-  Rigid2 extrapolate(std::int64_t stamp_ns) const;
+  // Constant-velocity extrapolation; nullopt when there is none (too few scans, a gap in the data).
+  std::optional<Rigid2> extrapolate(std::int64_t stamp_ns) const;
   bool motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const;
   const FastMatcher& target_matcher(const Submap& target);
 
