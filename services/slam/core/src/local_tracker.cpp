@@ -27,9 +27,9 @@ LocalTracker::LocalTracker(const SlamConfig& config)
 
 std::optional<Rigid2> LocalTracker::extrapolate(std::int64_t stamp_ns) const {
   // Constant velocity: the mean motion between consecutive scans over the last `velocity_scans`
-  // scans, per elapsed time when the stamps are regular, else per scan (some logs stamp their scans
-  // in bursts, Intel: several a millisecond apart then a gap, while the scans themselves come at a
-  // steady rate). No extrapolation across a gap in the data.
+  // scans, per scan (some logs stamp their scans in bursts, Intel: several a millisecond apart then
+  // a gap, while the scans themselves come at a steady rate), or with `velocity_per_time` per
+  // elapsed time when the stamps are regular. No extrapolation across a gap in the data.
   if (config_.velocity_scans <= 0 || history_.size() < 2) return std::nullopt;
   const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
   if (dt > config_.velocity_max_gap_s) return std::nullopt;
@@ -85,7 +85,7 @@ LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std:
   p.search.angular_window_rad =
       std::min(config_.correlative_angular_window_rad + config_.correlative_angular_rate_rad_s * dt,
                config_.correlative_angular_window_max_rad);
-  // Odometry and extrapolation disagreeing: either may be right, the prior is scaled down.
+  // Odometry and extrapolation disagreeing: either may be right; the prior may be scaled down.
   const double prior_scale = p.odometry_distrusted ? config_.odometry_disagreement_prior_scale : 1.0;
   p.search.translation_cost = prior_scale * config_.correlative_translation_cost;
   p.search.rotation_cost = prior_scale * config_.correlative_rotation_cost;

@@ -1,6 +1,6 @@
 #pragma once
 // Local SLAM (Hess et al., ICRA 2016, sections IV-V): predicts the pose of each scan (odometry if
-// given, else constant velocity per scan), matches the scan against the older active submap
+// given and consistent with the constant-velocity extrapolation, else that extrapolation), matches the scan against the older active submap
 // (branch-and-bound correlative search in a window around the prediction with a prior on the offset,
 // then continuous refinement), and, when the motion filter lets it through, inserts it into
 // the active submaps and hands it on as a node of the pose graph. Poses are in the local frame,
