@@ -90,10 +90,10 @@ struct SlamConfig {
   double loop_sampling_ratio = 0.1;   // fraction of (node, submap) pairs searched
   double loop_translation_weight = 200.0;
   double loop_rotation_weight = 800.0;
-  double loop_huber_scale = 50.0;
+  double loop_huber_scale = 50.0;   // Huber loss on loop closures (weighted residual units; 0: none)
   // Branch-and-bound grids of finished submaps (7 levels of one byte a cell) are built when a search
   // needs them and kept in a cache of at most this size; the least recently used are dropped first.
-  double loop_matcher_cache_mb = 40.0;   // Huber loss on loop closures (weighted residual units; 0: none)
+  double loop_matcher_cache_mb = 80.0;
 
   // ---- pose graph
   int optimize_every_n_nodes = 90;
