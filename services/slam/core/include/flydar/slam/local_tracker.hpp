@@ -1,6 +1,6 @@
 #pragma once
 // Local SLAM (Hess et al., ICRA 2016, sections IV-V): predicts the pose of each scan (odometry if
-// given, else constant velocity per scan), matches the scan against the older active submap
+// given and consistent with the constant-velocity extrapolation, else that extrapolation), matches the scan against the older active submap
 // (branch-and-bound correlative search in a window around the prediction with a prior on the offset,
 // then continuous refinement), and, when the motion filter lets it through, inserts it into
 // the active submaps and hands it on as a node of the pose graph. Poses are in the local frame,
@@ -27,6 +27,7 @@ struct NodeInfo {
 struct LocalResult {
   bool ok = false;
   std::string reject_reason;  // when !ok: "huge_jump", "too_few_points"
+  bool odometry_distrusted = false;  // the odometry disagreed with the motion so far: not used
   Rigid2 local_pose;
   double score = 0.0;         // mean probability of the matched points (0 before the first submap)
   std::optional<NodeInfo> node;
@@ -39,7 +40,18 @@ class LocalTracker {
   LocalResult add(std::int64_t stamp_ns, const RangeData& data, const std::optional<Rigid2>& odometry);
 
  private:
-  Rigid2 predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const;
+  // The prediction and how far the search may stray from it.
+  struct Prediction {
+    Rigid2 pose;
+    FastMatchOptions search;
+    double refine_translation_weight = 0.0;
+    double refine_rotation_weight = 0.0;
+    bool trusted_odometry = false;
+    bool odometry_distrusted = false;
+  };
+  Prediction predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const;
+  // Constant-velocity extrapolation; nullopt when there is none (too few scans, a gap in the data).
+  std::optional<Rigid2> extrapolate(std::int64_t stamp_ns) const;
   bool motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const;
   const FastMatcher& target_matcher(const Submap& target);
 
