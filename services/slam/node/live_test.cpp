@@ -119,9 +119,12 @@ TEST(SlamLive, PosePerScanAndTransientLocalMapForALateSubscriber) {
   EXPECT_LT(w_m, 40.0);
   EXPECT_LT(h_m, 40.0);
   std::size_t occupied = 0, free = 0;
-  for (const auto v : map.data()) {  // probabilities 0..100; map_saver's trinary thresholds
+  // Probabilities 0..100. Occupied: map_saver's 0.65. Free: below 0.4, not map_saver's 0.25: after
+  // 22 s (one young submap, ~20-40 misses per floor cell at a 0.49 miss update) the floor sits at
+  // 0.2-0.3 and a small change in the scans moves most of it across 0.25.
+  for (const auto v : map.data()) {
     occupied += v >= 65;
-    free += v >= 0 && v <= 25;
+    free += v >= 0 && v < 40;
   }
   // Walls of 28 m perimeter at 5 cm: ~560 cells; free floor of ~40 m^2: ~16000 cells.
   EXPECT_GT(occupied, 300u);

@@ -66,6 +66,7 @@ class Pipeline : public sim::Sink {
       rate::RateEstimatorConfig rc;
       rc.method = o.rate == RateSource::Paper ? rate::Method::Paper : rate::Method::Own;
       rc.tick_hz = o.tick_hz;
+      rc.own.gyro_sample_hz = sc.gyro.raw_rate_hz;  // how the simulator averages its gyro (as deploy/sets/sim)
       estimator_ = rate::make_estimator(rc);
       driver_ = std::make_unique<rate::TickDriver>(*estimator_, rc.tick_hz);
     }
