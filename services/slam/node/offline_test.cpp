@@ -55,7 +55,7 @@ TEST(OfflineIntel, FirstThreeMinutesStayUnderTheCeiling) {
               kMinutes, trajectory.size(), m.relations, m.translation_m.mean, m.translation_m.std, m.rotation_deg.mean);
   EXPECT_EQ(m.missing, 0u);
   EXPECT_GT(m.relations, 50u);
-  EXPECT_LT(m.translation_m.mean, 0.08);  // ceiling: measured 0.054 on this excerpt (0.044 before round 3)
+  EXPECT_LT(m.translation_m.mean, 0.08);  // ceiling: measured 0.054 on this excerpt (2026-12-15)
   EXPECT_LT(m.rotation_deg.mean, 1.5);
 }
 
