@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -50,7 +51,9 @@ std::optional<std::int64_t> parse_stamp_ns(const std::string& text) {
   const std::size_t dot = text.find('.');
   const std::string whole = text.substr(0, dot);
   long sec = 0;
-  if (whole.empty() || !to_int(whole, sec) || sec < 0) return std::nullopt;
+  // Seconds beyond what int64 nanoseconds hold (year 2262) are malformed, not an overflow.
+  constexpr long kMaxSec = std::numeric_limits<std::int64_t>::max() / 1'000'000'000 - 1;
+  if (whole.empty() || !to_int(whole, sec) || sec < 0 || sec > kMaxSec) return std::nullopt;
   std::int64_t frac_ns = 0;
   if (dot != std::string::npos) {
     std::string frac = text.substr(dot + 1);

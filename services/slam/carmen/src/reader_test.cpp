@@ -50,6 +50,10 @@ TEST(CarmenReader, RejectsMalformedLines) {
   EXPECT_FALSE(parse_laser_line(""));
   EXPECT_FALSE(parse_stamp_ns("-3.2"));
   EXPECT_EQ(*parse_stamp_ns("12.5"), 12'500'000'000LL);
+  // Found by fuzz-carmen-reader: seconds * 1e9 overflowed int64 (undefined behaviour).
+  EXPECT_FALSE(parse_stamp_ns("5555555555555555555."));
+  EXPECT_FALSE(parse_stamp_ns("9223372037.0"));
+  EXPECT_EQ(*parse_stamp_ns("9223372035.5"), 9'223'372'035'500'000'000LL);
 }
 
 TEST(CarmenReader, ReadsGzipAndCountsEveryKindOfLine) {
