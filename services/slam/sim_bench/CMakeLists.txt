@@ -6,7 +6,7 @@ endif()
 flydar_add_library(flydar_slam_sim SOURCES src/flight.cpp
   PUBLIC_DEPS flydar_slam_core flydar_slam_eval flydar_sim_core flydar_msgs
   PRIVATE_DEPS flydar_slam_offline flydar_slam_convert flydar_sim_app flydar_rate_estimator_convert
-               flydar_rate_estimator_core flydar_scan_assembler_convert flydar_eval_scan flydar_plot)
+               flydar_rate_estimator_core flydar_scan_assembler_convert flydar_eval_scan flydar_eval_sim_rate flydar_plot)
 # The nodes' conversions are included by path (every node folder has a convert.hpp).
 target_include_directories(flydar_slam_sim PRIVATE ${PROJECT_SOURCE_DIR})
 

@@ -182,11 +182,10 @@ TEST(QuadratureTracker, ReportsVariancesThatCoverItsErrors) {
   EXPECT_GT(static_cast<double>(inside) / n, 0.9);
 }
 
-TEST(QuadratureTracker, LearnsTheMagnetometerOffsetFromTheSpinUpBeforeItLocks) {
-  // PX4-like commensurate clocks (200 Hz IMU, 100 Hz magnetometer): the fresh flags place the
-  // samples only within the 5 ms IMU period. Here they are 4 ms old when delivered (measured 1 ms
-  // after an IMU instant, 0.5 ms latency), the model's centre says 2.5 ms: 1.5 ms unknown, 4.3 deg
-  // at 8 Hz. The gyro is trusted only during the spin-up (below 5.56 Hz), before lock.
+// A spin-up from rest to 8 Hz on PX4-like commensurate clocks (200 Hz IMU, 100 Hz magnetometer):
+// magnetometer samples measured 1 ms after an IMU instant and delivered 0.5 ms later, i.e. 4 ms old
+// where the model's centre of the IMU period says 2.5 ms (1.5 ms for the calibration to learn).
+SyntheticConfig spin_up_with_late_magnetometer() {
   SyntheticConfig c;
   c.imu_hz = 200;
   c.mag_hz = 100;
@@ -197,7 +196,15 @@ TEST(QuadratureTracker, LearnsTheMagnetometerOffsetFromTheSpinUpBeforeItLocks) {
   c.tau_s = 0.6;
   c.command = {{0.0, 0.0}, {1.0, 8.0}};
   c.duration_s = 25;
-  const auto run = generate(c);
+  return c;
+}
+
+TEST(QuadratureTracker, LearnsTheMagnetometerOffsetFromTheSpinUpBeforeItLocks) {
+  // PX4-like commensurate clocks (200 Hz IMU, 100 Hz magnetometer): the fresh flags place the
+  // samples only within the 5 ms IMU period. Here they are 4 ms old when delivered (measured 1 ms
+  // after an IMU instant, 0.5 ms latency), the model's centre says 2.5 ms: 1.5 ms unknown, 4.3 deg
+  // at 8 Hz. The gyro is trusted only during the spin-up (below 5.56 Hz), before lock.
+  const auto run = generate(spin_up_with_late_magnetometer());
   QuadratureTracker est;
   const auto r = run_estimator(est, run, 200, 6.0);  // saturated from about 2 s on
   EXPECT_EQ(r.tracking_fraction, 1.0);
@@ -211,16 +218,7 @@ TEST(QuadratureTracker, TheMotorsFieldDuringTheSpinUpDoesNotPassForATimingOffset
   // throttle, the simulator's value): the iron fit of the spinning phase averages over it, so during
   // the slow start of the spin-up the phase carries an error that depends on the heading and the
   // rate. Fitted beside the offset, it does not bias it; without that term, for this heading, it does.
-  SyntheticConfig c;
-  c.imu_hz = 200;
-  c.mag_hz = 100;
-  c.mag_clock_ppm = 0;
-  c.mag_phase_s = 0.001;
-  c.mag_latency_s = 0.0005;
-  c.initial_rate_hz = 0;
-  c.tau_s = 0.6;
-  c.command = {{0.0, 0.0}, {1.0, 8.0}};
-  c.duration_s = 25;
+  SyntheticConfig c = spin_up_with_late_magnetometer();
   c.motor_x_g = 0.02;
   c.motor_y_g = -0.015;
   auto error_ms = [&](bool motor_term, double heading) {

@@ -10,6 +10,7 @@
 #include "flydar/dds/convert.hpp"
 #include "flydar/common/progress.hpp"
 #include "flydar/eval_scan/ideal_ticks.hpp"
+#include "flydar/eval_scan/sim_rate.hpp"
 #include "flydar/eval/slam/map_picture.hpp"
 #include "flydar/rate_estimator/config.hpp"
 #include "flydar/rate_estimator/tick_driver.hpp"
@@ -55,9 +56,7 @@ class Chain : public sim::Sink {
     if (o.rate == RateSource::Truth) {
       ideal_.emplace(o.tick_hz);
     } else {
-      rate::RateEstimatorConfig rc;
-      rc.tick_hz = o.tick_hz;
-      rc.own.gyro_sample_hz = sc.gyro.raw_rate_hz;  // how the simulator averages its gyro (as deploy/sets/sim)
+      const auto rc = eval_scan::estimator_config_for(sc, rate::Method::Own, o.tick_hz);
       estimator_ = rate::make_estimator(rc);
       driver_ = std::make_unique<rate::TickDriver>(*estimator_, rc.tick_hz);
     }
@@ -67,13 +66,7 @@ class Chain : public sim::Sink {
     truth_.push_back(t);
     if (!ideal_) return;
     ideal_->add(t.t_ns, t.rate_rad_s, t.heading_rad, [&](std::int64_t tick, double rate_rad_s, double heading_rad) {
-      rate::RateOutput out;
-      out.t_ns = tick;
-      out.state = rate::State::Tracking;
-      out.heading_valid = true;
-      out.rate_rad_s = rate_rad_s;
-      out.heading_rad = heading_rad;
-      feed_rate(out);
+      feed_rate(eval_scan::ideal_rate_output(tick, rate_rad_s, heading_rad));
     });
   }
 

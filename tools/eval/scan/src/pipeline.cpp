@@ -5,6 +5,7 @@
 #include "flydar/common/frames.hpp"
 #include "flydar/common/progress.hpp"
 #include "flydar/eval_scan/ideal_ticks.hpp"
+#include "flydar/eval_scan/sim_rate.hpp"
 #include "flydar/eval_scan/sim_truth.hpp"
 #include "flydar/rate_estimator/config.hpp"
 #include "flydar/rate_estimator/tick_driver.hpp"
@@ -63,10 +64,8 @@ class Pipeline : public sim::Sink {
         gateway_(laser::GatewayConfig{}),
         ideal_(o.tick_hz) {
     if (o.rate != RateSource::Truth) {
-      rate::RateEstimatorConfig rc;
-      rc.method = o.rate == RateSource::Paper ? rate::Method::Paper : rate::Method::Own;
-      rc.tick_hz = o.tick_hz;
-      rc.own.gyro_sample_hz = sc.gyro.raw_rate_hz;  // how the simulator averages its gyro (as deploy/sets/sim)
+      const auto rc = estimator_config_for(sc, o.rate == RateSource::Paper ? rate::Method::Paper : rate::Method::Own,
+                                           o.tick_hz);
       estimator_ = rate::make_estimator(rc);
       driver_ = std::make_unique<rate::TickDriver>(*estimator_, rc.tick_hz);
     }
@@ -77,13 +76,7 @@ class Pipeline : public sim::Sink {
     flight_.push_back(t);
     if (options_.rate != RateSource::Truth) return;
     ideal_.add(t.t_ns, t.rate_rad_s, t.heading_rad, [&](std::int64_t tick, double rate, double heading) {
-      rate::RateOutput o;
-      o.t_ns = tick;
-      o.state = rate::State::Tracking;
-      o.heading_valid = true;
-      o.rate_rad_s = rate;
-      o.heading_rad = heading;
-      feed_rate(o);
+      feed_rate(ideal_rate_output(tick, rate, heading));
     });
   }
 
