@@ -6,6 +6,8 @@
 
 #include <thread>
 
+#include <poll.h>
+
 #include "flydar/common/io/udp.hpp"
 #include "flydar/common/time.hpp"
 
@@ -27,6 +29,11 @@ TEST(UdpBatch, TakesEveryQueuedDatagramWithItsKernelReceiveTime) {
   ASSERT_TRUE(enable_receive_timestamps(link.rx.fd()));
   for (std::uint8_t i = 0; i < 20; ++i) link.send(10u + i, i);
   const std::int64_t sent = host_now_ns();
+  // On a loaded host the kernel may deliver loopback datagrams (and stamp them) a while after the
+  // send call: take the reference once the socket is readable, then let 30 ms pass before reading.
+  pollfd p{link.rx.fd(), POLLIN, 0};
+  ASSERT_EQ(::poll(&p, 1, 2000), 1);
+  const std::int64_t queued = host_now_ns();
   std::this_thread::sleep_for(std::chrono::milliseconds(30));
   const std::int64_t before_read = host_now_ns();
 
@@ -46,9 +53,10 @@ TEST(UdpBatch, TakesEveryQueuedDatagramWithItsKernelReceiveTime) {
     if (i > 0) {
       EXPECT_GE(chunks[i].arrival_ns, chunks[i - 1].arrival_ns);
     }
-    // Loopback stamps in the send call: before `sent`, well before the read 30 ms later.
-    EXPECT_LE(chunks[i].arrival_ns, sent + 1'000'000) << i;
-    EXPECT_LT(chunks[i].arrival_ns, before_read) << i;
+    // Kernel delivery times: by the time the socket was readable (the rest of the burst within
+    // 10 ms of it), well before the read 30 ms later; not the read time.
+    EXPECT_LE(chunks[i].arrival_ns, queued + 10'000'000) << i;
+    EXPECT_LT(chunks[i].arrival_ns, before_read - 15'000'000) << i;
     EXPECT_GT(chunks[i].arrival_ns, sent - kNsPerSec) << i;
   }
   chunks.clear();
