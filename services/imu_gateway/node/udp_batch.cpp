@@ -55,16 +55,21 @@ io::IoResult receive_batch(int fd, std::span<std::uint8_t> buf, int timeout_ms, 
       return {io::IoStatus::Error, 0, "recvmsg: " + io::errno_text(errno)};
     }
     std::int64_t arrival = host_now;
+    bool kernel_time = false;
     for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
       if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
         timespec ts{};
         std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
         const std::int64_t age = real_now - (static_cast<std::int64_t>(ts.tv_sec) * kNsPerSec + ts.tv_nsec);
-        // A wall-clock step between the kernel's stamp and now would give a nonsense age.
-        if (age >= 0 && age < kNsPerSec) arrival = host_now - age;
+        // A wall-clock step between the kernel's stamp and now would give a nonsense age; so does
+        // a stamp the kernel made in this recvmsg (stamping not yet live: negative age).
+        if (age >= 0 && age < kNsPerSec) {
+          arrival = host_now - age;
+          kernel_time = true;
+        }
       }
     }
-    chunks.push_back({used, static_cast<std::size_t>(n), arrival});
+    chunks.push_back({used, static_cast<std::size_t>(n), arrival, kernel_time});
     used += static_cast<std::size_t>(n);
     ++taken;
   }

@@ -17,10 +17,13 @@ struct Chunk {
   std::size_t offset = 0;
   std::size_t size = 0;
   std::int64_t arrival_ns = 0;  // host time (flydar::host_now_ns clock) the kernel received it
+  bool kernel_time = false;     // false: arrival_ns is the read time (no usable kernel stamp)
 };
 
 // Asks the kernel to stamp received datagrams on `fd` (SO_TIMESTAMPNS). False if it refuses
-// (receive_batch then stamps with the read time).
+// (receive_batch then stamps with the read time). Linux turns receive stamping on through a deferred
+// work item: datagrams that arrive in the first moments after the first socket of the host asks
+// for it are stamped at recvmsg (a stamp later than the read began) and get the read time here.
 bool enable_receive_timestamps(int fd);
 
 // Waits up to timeout_ms for `fd` to become readable, then takes queued datagrams without waiting

@@ -24,9 +24,25 @@ struct Link {
   }
 };
 
+// The kernel turns receive stamping on through deferred work after the first socket asks: on a
+// fresh host the first datagrams may be stamped at recvmsg. Probe until stamps are live (2 s).
+void wait_for_live_stamps(Link& link) {
+  std::vector<std::uint8_t> buf(256 * 1024);
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    link.send(4, 0xAA);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::vector<Chunk> chunks;
+    const auto r = receive_batch(link.rx.fd(), buf, 100, chunks);
+    ASSERT_TRUE(r.ok()) << r.message;
+    if (!chunks.empty() && chunks.back().kernel_time) return;
+  }
+  FAIL() << "the kernel never stamped a received datagram within 2 s";
+}
+
 TEST(UdpBatch, TakesEveryQueuedDatagramWithItsKernelReceiveTime) {
   Link link;
   ASSERT_TRUE(enable_receive_timestamps(link.rx.fd()));
+  ASSERT_NO_FATAL_FAILURE(wait_for_live_stamps(link));
   for (std::uint8_t i = 0; i < 20; ++i) link.send(10u + i, i);
   const std::int64_t sent = host_now_ns();
   // On a loaded host the kernel may deliver loopback datagrams (and stamp them) a while after the
@@ -55,6 +71,7 @@ TEST(UdpBatch, TakesEveryQueuedDatagramWithItsKernelReceiveTime) {
     }
     // Kernel delivery times: by the time the socket was readable (the rest of the burst within
     // 10 ms of it), well before the read 30 ms later; not the read time.
+    EXPECT_TRUE(chunks[i].kernel_time) << i;
     EXPECT_LE(chunks[i].arrival_ns, queued + 10'000'000) << i;
     EXPECT_LT(chunks[i].arrival_ns, before_read - 15'000'000) << i;
     EXPECT_GT(chunks[i].arrival_ns, sent - kNsPerSec) << i;
@@ -74,6 +91,7 @@ TEST(UdpBatch, WithoutTimestampsArrivalIsTheReadTime) {
   ASSERT_TRUE(receive_batch(link.rx.fd(), buf, 100, chunks).ok());
   ASSERT_EQ(chunks.size(), 1u);
   EXPECT_GE(chunks[0].arrival_ns, before);
+  EXPECT_FALSE(chunks[0].kernel_time);
 }
 
 TEST(UdpBatch, StopsAtTheDatagramLimitAndWhenTheBufferIsFull) {
