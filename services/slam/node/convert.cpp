@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "flydar/common/time.hpp"
 #include "flydar/dds/convert.hpp"
 
 namespace flydar::slam {
@@ -18,6 +19,13 @@ Scan from_msg(const msg::PlanarScan& in) {
   for (std::size_t i = 0; i < s.ranges_m.size(); ++i) {
     const bool zero_quality = i < in.quality().size() && in.quality()[i] == 0;
     if (zero_quality || s.ranges_m[i] == 0.0f) s.ranges_m[i] = no_return;
+  }
+  // Point times: the message's are since start_stamp, the core's relative to stamp_ns (end_stamp).
+  // A size that does not match is passed on for the core to reject as malformed.
+  const double start_to_end_s = ns_to_s(dds::from_msg_time(in.end_stamp()) - dds::from_msg_time(in.start_stamp()));
+  s.time_offsets_s.reserve(in.time_offsets_s().size());
+  for (const float t : in.time_offsets_s()) {
+    s.time_offsets_s.push_back(static_cast<float>(static_cast<double>(t) - start_to_end_s));
   }
   return s;
 }

@@ -23,6 +23,22 @@ TEST(SlamConvert, ScanFromMessageMarksNoReturns) {
   EXPECT_FLOAT_EQ(s.ranges_m[2], 12.0f);  // quality 0: no return
   EXPECT_FLOAT_EQ(s.range_min_m, 0.1f);
   EXPECT_FALSE(s.odometry);
+  EXPECT_TRUE(s.time_offsets_s.empty());  // none in the message: an instantaneous scan
+}
+
+TEST(SlamConvert, PointTimesBecomeRelativeToTheEndStamp) {
+  msg::PlanarScan m;
+  m.start_stamp(dds::to_msg_time(10'000'000'000LL));
+  m.end_stamp(dds::to_msg_time(10'170'000'000LL));
+  m.angles_rad({0.0f, 0.5f, 1.0f});
+  m.ranges_m({2.0f, 2.0f, 3.0f});
+  m.quality({10, 10, 10});
+  m.time_offsets_s({0.0f, 0.1f, 0.17f});
+  const Scan s = from_msg(m);
+  ASSERT_EQ(s.time_offsets_s.size(), 3u);
+  EXPECT_NEAR(s.time_offsets_s[0], -0.17f, 1e-6f);
+  EXPECT_NEAR(s.time_offsets_s[1], -0.07f, 1e-6f);
+  EXPECT_NEAR(s.time_offsets_s[2], 0.0f, 1e-6f);
 }
 
 TEST(SlamConvert, PoseAndMapMessages) {

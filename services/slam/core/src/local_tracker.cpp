@@ -25,11 +25,7 @@ LocalTracker::LocalTracker(const SlamConfig& config)
       submaps_(config.resolution_m, config.scans_per_submap, static_cast<float>(config.hit_probability),
                static_cast<float>(config.miss_probability)) {}
 
-std::optional<Rigid2> LocalTracker::extrapolate(std::int64_t stamp_ns) const {
-  // Constant velocity: the mean motion between consecutive scans over the last `velocity_scans`
-  // scans, per scan (some logs stamp their scans in bursts, Intel: several a millisecond apart then
-  // a gap, while the scans themselves come at a steady rate), or with `velocity_per_time` per
-  // elapsed time when the stamps are regular. No extrapolation across a gap in the data.
+std::optional<std::size_t> LocalTracker::velocity_window(std::int64_t stamp_ns) const {
   if (config_.velocity_scans <= 0 || history_.size() < 2) return std::nullopt;
   const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
   if (dt > config_.velocity_max_gap_s) return std::nullopt;
@@ -37,6 +33,20 @@ std::optional<Rigid2> LocalTracker::extrapolate(std::int64_t stamp_ns) const {
   const std::size_t first = history_.size() - 1 - k;
   const double span = ns_to_s(last_stamp_ns_ - history_[first].first);
   if (span > config_.velocity_max_gap_s * static_cast<double>(k)) return std::nullopt;
+  return first;
+}
+
+std::optional<Rigid2> LocalTracker::extrapolate(std::int64_t stamp_ns) const {
+  // Constant velocity: the mean motion between consecutive scans over the last `velocity_scans`
+  // scans, per scan (some logs stamp their scans in bursts, Intel: several a millisecond apart then
+  // a gap, while the scans themselves come at a steady rate), or with `velocity_per_time` per
+  // elapsed time when the stamps are regular. No extrapolation across a gap in the data.
+  const std::optional<std::size_t> window = velocity_window(stamp_ns);
+  if (!window) return std::nullopt;
+  const std::size_t first = *window;
+  const std::size_t k = history_.size() - 1 - first;
+  const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
+  const double span = ns_to_s(last_stamp_ns_ - history_[first].first);
   double f = 1.0 / static_cast<double>(k);
   if (config_.velocity_per_time && span > 0.0) {
     bool burst = dt < config_.velocity_burst_s;
@@ -52,6 +62,14 @@ std::optional<Rigid2> LocalTracker::extrapolate(std::int64_t stamp_ns) const {
   f *= config_.velocity_gain;
   const Rigid2 delta = history_[first].second.inverse() * last_pose_;
   return last_pose_ * Rigid2{delta.x * f, delta.y * f, delta.theta * f};
+}
+
+std::optional<Twist2> LocalTracker::velocity(std::int64_t stamp_ns) const {
+  const std::optional<std::size_t> window = velocity_window(stamp_ns);
+  if (!window) return std::nullopt;
+  const double span = ns_to_s(last_stamp_ns_ - history_[*window].first);
+  if (span <= 0.0) return std::nullopt;
+  return twist_between(history_[*window].second, last_pose_, span);
 }
 
 LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const {
@@ -125,9 +143,17 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   const Prediction predicted = predict(stamp_ns, odometry);
   const Rigid2& prediction = predicted.pose;
   Rigid2 pose = prediction;
+  // De-skew with the velocity so far (scans with per-point times only).
+  const bool timed = config_.deskew && (!data.return_times_s.empty() || !data.miss_times_s.empty());
+  const std::optional<Twist2> twist = timed && have_pose_ ? velocity(stamp_ns) : std::nullopt;
+  RangeData deskewed;
+  if (twist) deskewed = deskew(data, *twist);
+  const RangeData* scan = twist ? &deskewed : &data;
+  const auto match_points = [&](const RangeData& d) {
+    return adaptive_voxel_filter(d.returns, config_.match_points_min, static_cast<float>(config_.match_voxel_max_m));
+  };
   if (const Submap* target = submaps_.target()) {
-    const PointCloud points = adaptive_voxel_filter(data.returns, config_.match_points_min,
-                                                    static_cast<float>(config_.match_voxel_max_m));
+    const PointCloud points = match_points(*scan);
     const FastMatchOptions& co = predicted.search;
     Rigid2 start = prediction;
     if (co.linear_window_m > 0.0 || co.angular_window_rad > 0.0) {
@@ -142,7 +168,15 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
     ro.unknown_probability = static_cast<float>(config_.local_unknown_probability);
     // Start from the correlative result; prior: the predicted translation, the correlative angle.
     const Rigid2 prior{prediction.x, prediction.y, start.theta};
-    const MatchResult refined = refine_match(target->grid, prior, start, points, ro);
+    MatchResult refined = refine_match(target->grid, prior, start, points, ro);
+    // De-skew again with the velocity the match implies, and refine from the match.
+    const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
+    for (int i = 0; timed && have_pose_ && dt > 0.0 && dt <= config_.velocity_max_gap_s && i < config_.deskew_refinements;
+         ++i) {
+      deskewed = deskew(data, twist_between(last_pose_, refined.pose, dt));
+      scan = &deskewed;
+      refined = refine_match(target->grid, prior, refined.pose, match_points(*scan), ro);
+    }
     pose = refined.pose;
     result.score = refined.score;
     if (have_pose_) {
@@ -173,12 +207,12 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   node_pose_ = pose;
   NodeInfo node;
   node.local_pose = pose;
-  node.returns = data.returns;
-  node.misses = data.misses;
-  node.loop_points = adaptive_voxel_filter(data.returns, config_.loop_points_min,
+  node.returns = scan->returns;
+  node.misses = scan->misses;
+  node.loop_points = adaptive_voxel_filter(scan->returns, config_.loop_points_min,
                                            static_cast<float>(config_.loop_voxel_max_m));
-  node.finished = submaps_.insert(pose.translation().cast<float>(), transform(pose, data.returns),
-                                  transform(pose, data.misses));
+  node.finished = submaps_.insert(pose.translation().cast<float>(), transform(pose, scan->returns),
+                                  transform(pose, scan->misses));
   node.submaps = submaps_.last_inserted();
   result.node = std::move(node);
   return result;

@@ -14,18 +14,7 @@
 namespace flydar::slam {
 namespace {
 
-ProbabilityGrid map_from(const std::vector<test::Segment>& world, const std::vector<Rigid2>& poses) {
-  ProbabilityGrid grid(0.05, {0.0, 0.0});
-  const RangeInserter inserter(0.55f, 0.49f);
-  std::mt19937 rng(1);
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    const Scan s = test::make_scan(world, poses[i], 0, {}, rng);
-    PointCloud local;
-    for (const auto& p : test::points_of(s)) local.push_back((poses[i] * p.cast<double>()).cast<float>());
-    for (int k = 0; k < 3; ++k) inserter.insert(poses[i].translation().cast<float>(), local, {}, grid);
-  }
-  return grid;
-}
+using test::map_from;
 
 TEST(ScanMatcher, RecoversAKnownOffset) {
   const auto world = test::make_room();

@@ -6,19 +6,28 @@
 
 namespace flydar::slam {
 
-PointCloud voxel_filter(const PointCloud& points, float voxel_m) {
-  PointCloud out;
+std::vector<std::size_t> voxel_filter_indices(const PointCloud& points, float voxel_m) {
+  std::vector<std::size_t> out;
   out.reserve(points.size());
   std::unordered_set<std::uint64_t> seen;
   seen.reserve(points.size() * 2);
   const float inv = 1.0f / voxel_m;
-  for (const auto& p : points) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2f& p = points[i];
     const auto ix = static_cast<std::int32_t>(std::floor(p.x() * inv));
     const auto iy = static_cast<std::int32_t>(std::floor(p.y() * inv));
     const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(ix)) << 32) |
                               static_cast<std::uint32_t>(iy);
-    if (seen.insert(key).second) out.push_back(p);
+    if (seen.insert(key).second) out.push_back(i);
   }
+  return out;
+}
+
+PointCloud voxel_filter(const PointCloud& points, float voxel_m) {
+  PointCloud out;
+  const std::vector<std::size_t> kept = voxel_filter_indices(points, voxel_m);
+  out.reserve(kept.size());
+  for (const std::size_t i : kept) out.push_back(points[i]);
   return out;
 }
 

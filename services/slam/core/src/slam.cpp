@@ -49,12 +49,14 @@ ScanResult Slam::add_scan(const Scan& scan) {
   ++counters_.scans_in;
   if (scan.ranges_m.empty()) return reject("empty");
   if (scan.ranges_m.size() != scan.angles_rad.size()) return reject("malformed");
+  if (!scan.time_offsets_s.empty() && scan.time_offsets_s.size() != scan.ranges_m.size()) return reject("malformed");
   if (have_stamp_ && scan.stamp_ns <= last_stamp_ns_) return reject("time_not_increasing");
 
   const PreparedScan prepared = prepare_scan(scan, config_);
   if (prepared.non_finite) counters_.points_dropped["non_finite"] += prepared.non_finite;
   if (prepared.too_near) counters_.points_dropped["too_near"] += prepared.too_near;
   if (prepared.too_far) counters_.points_dropped["too_far"] += prepared.too_far;
+  if (prepared.bad_time) counters_.points_dropped["bad_time"] += prepared.bad_time;
   if (static_cast<int>(prepared.data.returns.size()) < config_.scan_points_min) return reject("too_few_points");
 
   if (have_stamp_ && ns_to_s(scan.stamp_ns - last_stamp_ns_) > 10.0) ++counters_.time_gaps;

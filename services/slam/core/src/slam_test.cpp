@@ -7,6 +7,10 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <utility>
+
+#include "flydar/common/time.hpp"
+#include "flydar/slam/deskew.hpp"
 
 #include "test_world.hpp"
 
@@ -40,25 +44,39 @@ struct RoomRun {
   OccupancyMap map;
 };
 
-RoomRun run_room(double loop_matcher_cache_mb) {
+// Scans along the survey path at 5.8 Hz. `moving`: each scan is measured over its 172 ms while the
+// sensor moves from the previous pose to its own (time offsets given), after 5 scans at rest.
+struct RoomOptions {
+  double loop_matcher_cache_mb = SlamConfig{}.loop_matcher_cache_mb;
+  bool moving = false;
+  bool deskew = true;
+};
+
+RoomRun run_room(const RoomOptions& options) {
   const auto world = test::make_room();
-  const auto path = survey_path(0.1);
+  auto path = survey_path(0.1);
+  if (options.moving) path.insert(path.begin(), 5, path.front());
   std::mt19937 rng(42);
   test::ScanOptions o;
   o.beams = 400;
-  o.non_uniform = true;
+  o.non_uniform = !options.moving;
   o.noise_m = 0.01;
   SlamConfig config;
   config.scans_per_submap = 40;
   config.optimize_every_n_nodes = 40;
-  config.loop_matcher_cache_mb = loop_matcher_cache_mb;
+  config.loop_matcher_cache_mb = options.loop_matcher_cache_mb;
+  config.deskew = options.deskew;
   Slam slam(config);
+  constexpr std::int64_t kPeriodNs = 172'000'000;  // 5.8 Hz
   std::int64_t t = 1'000'000'000;
   RoomRun run;
   const Rigid2 origin = path.front();
-  for (const auto& pose : path) {
-    const Scan s = test::make_scan(world, pose, t, o, rng);
-    t += 172'000'000;  // 5.8 Hz
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Rigid2& pose = path[i];
+    const Twist2 twist = i > 0 ? twist_between(path[i - 1], pose, ns_to_s(kPeriodNs)) : Twist2{};
+    const Scan s = options.moving ? test::make_moving_scan(world, pose, twist, ns_to_s(kPeriodNs), t, o, rng)
+                                  : test::make_scan(world, pose, t, o, rng);
+    t += kPeriodNs;
     const ScanResult r = slam.add_scan(s);
     EXPECT_TRUE(r.accepted) << r.reject_reason;
     run.truth.push_back(origin.inverse() * pose);
@@ -71,16 +89,21 @@ RoomRun run_room(double loop_matcher_cache_mb) {
   return run;
 }
 
-TEST(Slam, MapsASimulatedRoomWithNonUniformScans) {
-  const RoomRun run = run_room(SlamConfig{}.loop_matcher_cache_mb);
-  ASSERT_EQ(run.trajectory.size(), run.truth.size());
+// Position error against the truth at each scan's stamp: RMS and max.
+std::pair<double, double> position_error(const RoomRun& run) {
+  EXPECT_EQ(run.trajectory.size(), run.truth.size());
   double ss = 0.0, worst = 0.0;
-  for (std::size_t i = 0; i < run.truth.size(); ++i) {
+  for (std::size_t i = 0; i < std::min(run.truth.size(), run.trajectory.size()); ++i) {
     const double e = (run.trajectory[i].pose.translation() - run.truth[i].translation()).norm();
     ss += e * e;
     worst = std::max(worst, e);
   }
-  const double rms = std::sqrt(ss / static_cast<double>(run.truth.size()));
+  return {std::sqrt(ss / static_cast<double>(run.truth.size())), worst};
+}
+
+TEST(Slam, MapsASimulatedRoomWithNonUniformScans) {
+  const RoomRun run = run_room({});
+  const auto [rms, worst] = position_error(run);
   std::printf("simulated room: %zu scans, position error RMS %.4f m, max %.4f m\n", run.truth.size(), rms, worst);
   EXPECT_LT(rms, 0.05);   // the simulated-flight goal
   EXPECT_LT(worst, 0.25);
@@ -93,7 +116,7 @@ TEST(Slam, MapsASimulatedRoomWithNonUniformScans) {
 TEST(Slam, BoundedLoopMatcherCacheRebuildsAndGivesTheSameResult) {
   // Cache of 0 MB: only the grids in use are kept, every other search rebuilds them. The result
   // must be identical (the grids are a pure function of the finished submap).
-  const RoomRun big = run_room(1000.0), tiny = run_room(0.0);
+  const RoomRun big = run_room({.loop_matcher_cache_mb = 1000.0}), tiny = run_room({.loop_matcher_cache_mb = 0.0});
   EXPECT_GT(tiny.matcher_builds, big.matcher_builds);
   EXPECT_LE(big.matcher_builds, big.counters.submaps);
   ASSERT_EQ(big.trajectory.size(), tiny.trajectory.size());
@@ -102,6 +125,19 @@ TEST(Slam, BoundedLoopMatcherCacheRebuildsAndGivesTheSameResult) {
     EXPECT_EQ(big.trajectory[i].pose.y, tiny.trajectory[i].pose.y);
   }
   EXPECT_EQ(big.counters.loop_closures, tiny.counters.loop_closures);
+}
+
+TEST(Slam, DeskewsScansMeasuredWhileMoving) {
+  // 0.58 m/s: half a revolution is 5 cm of motion, which the skewed scans carry as a lag.
+  const RoomRun skewed = run_room({.moving = true, .deskew = false}), deskewed = run_room({.moving = true});
+  const auto [skewed_rms, skewed_max] = position_error(skewed);
+  const auto [deskewed_rms, deskewed_max] = position_error(deskewed);
+  std::printf("moving scans: position error RMS / max, skewed %.4f / %.4f m, de-skewed %.4f / %.4f m\n", skewed_rms,
+              skewed_max, deskewed_rms, deskewed_max);
+  EXPECT_EQ(deskewed.counters.scans_accepted, deskewed.truth.size());
+  // Measured: skewed 0.177 m, de-skewed 0.024 m (the static, non-uniform run above: 0.045 m).
+  EXPECT_GT(skewed_rms, 0.08);
+  EXPECT_LT(deskewed_rms, 0.04);
 }
 
 Scan simple_scan(std::int64_t stamp_ns) {

@@ -7,6 +7,8 @@
 #include <random>
 #include <vector>
 
+#include "flydar/slam/deskew.hpp"
+#include "flydar/slam/range_inserter.hpp"
 #include "flydar/slam/scan.hpp"
 
 namespace flydar::slam::test {
@@ -83,6 +85,29 @@ inline Scan make_scan(const std::vector<Segment>& world, const Rigid2& pose, std
   return scan;
 }
 
+// A scan measured while the sensor moves at a constant `twist` for `duration_s`, ending at `end_pose`
+// at `stamp_ns`: beam i is cast from the pose at its own time (evenly spread over the duration) and
+// its point is in the sensor frame of that time; time_offsets_s relative to the stamp (<= 0).
+inline Scan make_moving_scan(const std::vector<Segment>& world, const Rigid2& end_pose, const Twist2& twist,
+                             double duration_s, std::int64_t stamp_ns, const ScanOptions& o, std::mt19937& rng) {
+  Scan scan;
+  scan.stamp_ns = stamp_ns;
+  scan.range_max_m = o.range_max_m;
+  std::normal_distribution<double> noise(0.0, o.noise_m > 0 ? o.noise_m : 1.0);
+  for (int i = 0; i < o.beams; ++i) {
+    const double u = static_cast<double>(i) / o.beams;
+    const double t = -duration_s * (1.0 - u - 1.0 / o.beams);  // the last beam at the stamp
+    const Rigid2 pose = end_pose * twist_motion(twist, t);
+    const double a = -0.5 * o.fov_rad + u * o.fov_rad;
+    double r = cast_ray(world, pose.translation(), pose.theta + a);
+    if (o.noise_m > 0 && std::isfinite(r)) r += noise(rng);
+    scan.angles_rad.push_back(static_cast<float>(a));
+    scan.ranges_m.push_back(std::isfinite(r) && r < static_cast<double>(o.range_max_m) ? static_cast<float>(r) : o.range_max_m);
+    scan.time_offsets_s.push_back(static_cast<float>(t));
+  }
+  return scan;
+}
+
 // Returns of a scan as points in the sensor frame.
 inline PointCloud points_of(const Scan& scan) {
   PointCloud out;
@@ -91,6 +116,20 @@ inline PointCloud points_of(const Scan& scan) {
     out.emplace_back(scan.ranges_m[i] * std::cos(scan.angles_rad[i]), scan.ranges_m[i] * std::sin(scan.angles_rad[i]));
   }
   return out;
+}
+
+// A probability grid of the world seen from `poses` (static scans, each inserted three times).
+inline ProbabilityGrid map_from(const std::vector<Segment>& world, const std::vector<Rigid2>& poses) {
+  ProbabilityGrid grid(0.05, {0.0, 0.0});
+  const RangeInserter inserter(0.55f, 0.49f);
+  std::mt19937 rng(1);
+  for (const Rigid2& pose : poses) {
+    const Scan s = make_scan(world, pose, 0, {}, rng);
+    PointCloud local;
+    for (const auto& p : points_of(s)) local.push_back((pose * p.cast<double>()).cast<float>());
+    for (int k = 0; k < 3; ++k) inserter.insert(pose.translation().cast<float>(), local, {}, grid);
+  }
+  return grid;
 }
 
 }  // namespace flydar::slam::test

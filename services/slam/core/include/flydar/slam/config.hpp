@@ -18,6 +18,7 @@ struct SlamConfig {
   int loop_points_min = 100;          // adaptive voxel filter of the points used for loop closure
   double loop_voxel_max_m = 0.9;
   int scan_points_min = 10;           // scans with fewer usable returns are rejected
+  double scan_time_offset_max_s = 1.0;  // points timed further from the scan's stamp are dropped
 
   // ---- submaps
   double resolution_m = 0.05;
@@ -44,6 +45,12 @@ struct SlamConfig {
   double velocity_burst_s = 0.02;
   double velocity_time_ratio_max = 3.0;
   double velocity_gain = 1.0;  // the extrapolated motion is scaled by this (< 1 damps a runaway)
+  // Scans with per-point times (Flydar: one revolution, ~0.17 s) are de-skewed to the sensor frame
+  // at their stamp with the constant velocity of the last `velocity_scans` matched poses
+  // (deskew.hpp); then, `deskew_refinements` times, again with the velocity from the previous pose
+  // to the matched one, followed by another refinement. Scans without times: no effect.
+  bool deskew = true;
+  int deskew_refinements = 0;  // 1 measured worse on the simulated flights (README)
   // Branch and bound, so wide windows are cheap: they absorb scans logged out of order (Intel) and
   // large motions between scans (MIT CSAIL, Freiburg hospital).
   double correlative_linear_window_m = 0.5;

@@ -1,6 +1,7 @@
 #pragma once
 // Local SLAM (Hess et al., ICRA 2016, sections IV-V): predicts the pose of each scan (odometry if
-// given and consistent with the constant-velocity extrapolation, else that extrapolation), matches the scan against the older active submap
+// given and consistent with the constant-velocity extrapolation, else that extrapolation), de-skews
+// scans with per-point times with that constant velocity (deskew.hpp), matches the scan against the older active submap
 // (branch-and-bound correlative search in a window around the prediction with a prior on the offset,
 // then continuous refinement), and, when the motion filter lets it through, inserts it into
 // the active submaps and hands it on as a node of the pose graph. Poses are in the local frame,
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "flydar/slam/config.hpp"
+#include "flydar/slam/deskew.hpp"
 #include "flydar/slam/submaps.hpp"
 
 namespace flydar::slam {
@@ -52,6 +54,10 @@ class LocalTracker {
   Prediction predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const;
   // Constant-velocity extrapolation; nullopt when there is none (too few scans, a gap in the data).
   std::optional<Rigid2> extrapolate(std::int64_t stamp_ns) const;
+  // The same constant velocity per second, for the de-skew (nullopt in the same cases).
+  std::optional<Twist2> velocity(std::int64_t stamp_ns) const;
+  // Poses of the history used for the velocity: the first index, nullopt when there is none.
+  std::optional<std::size_t> velocity_window(std::int64_t stamp_ns) const;
   bool motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const;
   const FastMatcher& target_matcher(const Submap& target);
 

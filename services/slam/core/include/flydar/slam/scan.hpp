@@ -20,6 +20,10 @@ struct Scan {
   float range_min_m = 0.0f;            // ranges below: invalid (dropped)
   float range_max_m = std::numeric_limits<float>::infinity();  // at or beyond: no return
   std::optional<Rigid2> odometry;      // odometry pose of the sensor at stamp_ns (T_odom_sensor)
+  // Measurement time of each beam, s relative to stamp_ns (<= 0 when stamp_ns is the last beam),
+  // each point in the sensor frame of its own time. Empty: the scan is instantaneous (CARMEN logs).
+  // Given, the core moves the points into the sensor frame at stamp_ns (deskew.hpp).
+  std::vector<float> time_offsets_s;
 };
 
 // A scan turned into points in the sensor frame: returns (hits) and no-return directions (unit
@@ -27,6 +31,10 @@ struct Scan {
 struct RangeData {
   PointCloud returns;
   PointCloud misses;  // endpoints of no-return rays, already cut to the free-space length
+  // Measurement time of each point, s relative to the scan's stamp: empty (instantaneous) or one
+  // per point of `returns` / `misses`.
+  std::vector<float> return_times_s;
+  std::vector<float> miss_times_s;
 };
 
 }  // namespace flydar::slam

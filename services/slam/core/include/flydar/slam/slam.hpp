@@ -44,7 +44,7 @@ struct SlamCounters {
   std::uint64_t scans_in = 0;
   std::uint64_t scans_accepted = 0;
   std::map<std::string, std::uint64_t> rejected;  // by reason
-  std::map<std::string, std::uint64_t> points_dropped;  // non_finite, too_near, too_far
+  std::map<std::string, std::uint64_t> points_dropped;  // non_finite, too_near, too_far, bad_time
   std::uint64_t odometry_ignored = 0;  // invalid or jumping odometry
   std::uint64_t time_gaps = 0;         // gaps over 10 s (accepted)
   std::uint64_t odometry_distrusted = 0;  // odometry disagreeing with the motion so far: not used
