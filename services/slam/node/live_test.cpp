@@ -5,6 +5,7 @@
 // trajectory (TUM).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <csignal>
@@ -61,11 +62,14 @@ TEST(SlamLive, PosePerScanAndTransientLocalMapForALateSubscriber) {
   std::vector<msg::Pose2DStamped> poses;
   std::map<std::int64_t, std::uint32_t> revolution_of;  // end stamp -> revolution
   auto collect = [&] { pose_reader.take(poses); };
+  // Each scan waits at most 10 s for the node, all of them together at most 90 s (a node that
+  // answers nothing would otherwise hold the test for 119 x 10 s; seen once under load).
+  const auto give_up = std::chrono::steady_clock::now() + 90s;
   for (const auto& s : scans) {
     revolution_of[dds::from_msg_time(s.end_stamp())] = s.revolution();
     ASSERT_TRUE(scan_writer.write(s));
     const std::size_t sent = revolution_of.size();
-    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    const auto deadline = std::min(std::chrono::steady_clock::now() + 10s, give_up);
     while (poses.size() + 6 < sent && std::chrono::steady_clock::now() < deadline) {
       pose_reader.wait(100ms);
       collect();
