@@ -177,15 +177,28 @@ TEST(Slam, RejectsBadInputWithCounters) {
   for (auto& r : no_return.ranges_m) r = no_return.range_max_m;
   EXPECT_EQ(slam.add_scan(no_return).reject_reason, "too_few_points");
 
+  Scan wrong_times = simple_scan(2'500'000'000);
+  wrong_times.time_offsets_s.assign(wrong_times.ranges_m.size() - 1, 0.0f);  // one short
+  EXPECT_EQ(slam.add_scan(wrong_times).reject_reason, "malformed");
+
+  // Point times NaN or more than scan_time_offset_max_s (1 s) from the stamp: those points dropped.
+  Scan bad_times = simple_scan(2'600'000'000);
+  bad_times.time_offsets_s.assign(bad_times.ranges_m.size(), -0.1f);
+  bad_times.time_offsets_s[0] = std::nanf("");
+  bad_times.time_offsets_s[1] = -5.0f;
+  bad_times.time_offsets_s[2] = 1e30f;
+  EXPECT_TRUE(slam.add_scan(bad_times).accepted);
+
   const auto c = slam.counters();
-  EXPECT_EQ(c.scans_in, 8u);
-  EXPECT_EQ(c.scans_accepted, 2u);
+  EXPECT_EQ(c.scans_in, 10u);
+  EXPECT_EQ(c.scans_accepted, 3u);
   EXPECT_EQ(c.rejected.at("empty"), 1u);
-  EXPECT_EQ(c.rejected.at("malformed"), 1u);
+  EXPECT_EQ(c.rejected.at("malformed"), 2u);
+  EXPECT_EQ(c.points_dropped.at("bad_time"), 3u);
   EXPECT_EQ(c.rejected.at("time_not_increasing"), 2u);
   EXPECT_EQ(c.rejected.at("too_few_points"), 2u);
   EXPECT_EQ(c.points_dropped.at("non_finite"), 360u + 120u + 1u);
-  EXPECT_EQ(slam.trajectory().size(), 2u);
+  EXPECT_EQ(slam.trajectory().size(), 3u);
 }
 
 TEST(Slam, IgnoresJumpingOdometry) {
