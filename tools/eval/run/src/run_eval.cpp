@@ -235,7 +235,7 @@ RunSummary evaluate(const std::string& mcap_path, const Options& o) {
   // Rate and heading against truth, from the first lock + settle time on.
   const Series heading_u = unwrap(truth_heading);
   std::int64_t lock_ns = 0;
-  double se = 0, she = 0;
+  double se = 0, she = 0, shm = 0;
   std::vector<double> est_t, est_hz;
   const std::int64_t t0 = truth_rate.t.empty() ? first_ns : truth_rate.t.front();
   for (const auto& e : rates) {
@@ -259,13 +259,17 @@ RunSummary evaluate(const std::string& mcap_path, const Options& o) {
       if (std::isfinite(th)) {
         const double he = wrap_pi(e.heading_rad() - th);
         she += he * he;
+        shm += he;
         s.heading_samples++;
       }
     }
   }
   for (auto& g : gyro_t) g = ns_to_s(static_cast<std::int64_t>(g) - t0);
   if (s.rate_tracking) s.rate_rms_hz = std::sqrt(se / static_cast<double>(s.rate_tracking));
-  if (s.heading_samples) s.heading_rms_deg = rad_to_deg(std::sqrt(she / static_cast<double>(s.heading_samples)));
+  if (s.heading_samples) {
+    s.heading_rms_deg = rad_to_deg(std::sqrt(she / static_cast<double>(s.heading_samples)));
+    s.heading_mean_deg = rad_to_deg(shm / static_cast<double>(s.heading_samples));
+  }
   if (truth_rate.t.empty()) s.notes.push_back("no flydar/truth/rate in the recording: rate error not computed");
 
   s.poses = poses.size();
@@ -297,8 +301,8 @@ std::string format(const RunSummary& s) {
                 s.rate_rms_hz, s.rate_max_abs_hz, static_cast<unsigned long long>(s.rate_tracking),
                 static_cast<unsigned long long>(s.rate_ticks));
   o << b;
-  std::snprintf(b, sizeof b, "  heading           RMS error %.2f deg over %llu ticks; gyro saturated in %.0f%% of IMU samples\n",
-                s.heading_rms_deg, static_cast<unsigned long long>(s.heading_samples), 100.0 * s.gyro_saturated_fraction);
+  std::snprintf(b, sizeof b, "  heading           RMS error %.2f deg (mean %+.2f) over %llu ticks; gyro saturated in %.0f%% of IMU samples\n",
+                s.heading_rms_deg, s.heading_mean_deg, static_cast<unsigned long long>(s.heading_samples), 100.0 * s.gyro_saturated_fraction);
   o << b;
   std::snprintf(b, sizeof b, "  IMU clock mapping largest step %.0f us, %llu steps over 100 us\n", s.imu_mapping_max_step_us,
                 static_cast<unsigned long long>(s.imu_mapping_steps));

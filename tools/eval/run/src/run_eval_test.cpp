@@ -105,6 +105,7 @@ TEST(RunEval, ComputesRateHeadingAteAndLoss) {
   const auto s = eval::run::evaluate(path, o);
   EXPECT_NEAR(s.rate_rms_hz, 0.01, 1e-6);
   EXPECT_NEAR(s.heading_rms_deg, 1.0, 1e-3);
+  EXPECT_NEAR(s.heading_mean_deg, 1.0, 1e-3);  // the estimate leads by a constant degree
   EXPECT_GT(s.rate_tracking, 1800u);
   EXPECT_EQ(s.poses, 50u);
   EXPECT_EQ(s.ate_matched, 50u);

@@ -23,6 +23,7 @@ struct RunSummary {
   std::uint64_t rate_ticks = 0, rate_tracking = 0;
   double rate_rms_hz = 0.0, rate_max_abs_hz = 0.0;
   double heading_rms_deg = 0.0;
+  double heading_mean_deg = 0.0;  // mean signed error (estimate - truth): a constant lag shows here
   double imu_mapping_max_step_us = 0.0;  // largest change of (host stamp - device time) between IMU samples
   std::uint64_t imu_mapping_steps = 0;   // changes over 100 us
   std::uint64_t heading_samples = 0;
