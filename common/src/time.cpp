@@ -85,9 +85,15 @@ std::int64_t ClockMapper::update(std::int64_t device_ns, std::int64_t arrival_ho
   // in consecutive stamps read as rate spikes downstream.
   if (closed || minima_.size() < 2) refit();
 
+  // An arrival below the line (less delayed than every window minimum) proves the line too late
+  // from here on: lower it onto the arrival, so this stamp and the following ones keep the device's
+  // spacing. Clamping this one stamp alone would move it by the gap and the next one back: a
+  // one-sample dip of up to ~0.1 ms that reads as timing jitter downstream (the rate estimator's
+  // magnetometer timing turned such dips into a 2-4 degree heading error in live runs).
   std::int64_t mapped = map(device_ns);
   if (mapped > arrival_host_ns) {
     ++stats_.clamped;
+    intercept_s_ -= ns_to_s(mapped - arrival_host_ns);
     mapped = arrival_host_ns;
   }
   return mapped;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 using flydar::ClockMapper;
 using flydar::kNsPerMs;
@@ -114,6 +115,36 @@ TEST(ClockMapper, NeverMapsLaterThanArrival) {
     host += 5 * kNsPerMs + (i % 7) * kNsPerUs * 100;
     EXPECT_LE(mapper.update(dev, host), host);
   }
+}
+
+// An arrival less delayed than every window minimum so far (the lower envelope improved) must
+// not become a one-sample dip (that stamp early by the gap, the next one back on the old line):
+// the line drops onto it and the next stamp follows one device period later.
+TEST(ClockMapper, AnArrivalBelowTheLineLowersItInsteadOfDippingOneStamp) {
+  ClockMapper mapper;
+  const std::int64_t host0 = 1'800'000'000 * kNsPerSec;
+  const std::int64_t period = 5 * kNsPerMs;
+  std::vector<std::int64_t> spacing;  // mapped[i] - mapped[i - 1]
+  std::int64_t prev = 0;
+  for (int i = 0; i < 10 * 200; ++i) {  // 10 s at 200 Hz, latency 300-900 us
+    const std::int64_t t = static_cast<std::int64_t>(i) * period;
+    std::int64_t latency = 300 * kNsPerUs + (i % 7) * 100 * kNsPerUs;
+    if (i == 1503) latency = 180 * kNsPerUs;  // one early arrival, mid-window
+    const std::int64_t arrival = host0 + t + latency;
+    const std::int64_t mapped = mapper.update(10 * kNsPerSec + t, arrival);
+    EXPECT_LE(mapped, arrival);
+    if (i == 1503) {
+      EXPECT_EQ(mapped, arrival);
+    }
+    spacing.push_back(i ? mapped - prev : period);
+    prev = mapped;
+  }
+  EXPECT_NEAR(static_cast<double>(spacing[1504]), static_cast<double>(period), 1000.0)
+      << "the stamp after the early arrival went back to the old line";
+  int dips = 0;
+  for (std::size_t i = 400; i + 1 < spacing.size(); ++i)
+    if (spacing[i] < period - 10 * kNsPerUs && spacing[i + 1] > period + 10 * kNsPerUs) ++dips;
+  EXPECT_EQ(dips, 0);
 }
 
 TEST(ClockMapper, DeviceClockGoingBackwardsRestarts) {
