@@ -99,12 +99,19 @@ std::int64_t ClockMapper::update(std::int64_t device_ns, std::int64_t arrival_ho
   return mapped;
 }
 
+// The drift is fitted only over windows spanning this long. Over two windows (1 s) the envelope's
+// own scatter (tens of us) passes for hundreds of ppm: the stamps of the first seconds then run
+// fast or slow by that much and moved by 0.3 ms within 1.5 s in live runs, just while the rate
+// estimator calibrates its magnetometer timing at spin-up. Crystals drift tens of ppm: a flat
+// line costs < 0.2 ms over these seconds, and an arrival below it lowers it (update()).
+constexpr double kMinDriftSpanS = 5.0;
+
 void ClockMapper::refit() {
   // Points: the finished-bucket minima, plus the open bucket's minimum until two windows exist.
   const bool with_open = current_ && minima_.size() < 2;
   const std::size_t n = minima_.size() + (with_open ? 1 : 0);
   auto at = [&](std::size_t i) -> const Point& { return i < minima_.size() ? minima_[i] : *current_; };
-  if (minima_.size() < 2) {
+  if (minima_.size() < 2 || minima_.back().device_s - minima_.front().device_s < kMinDriftSpanS) {
     // Not enough span for a drift: offset is the lowest seen.
     double lo = at(0).offset_s;
     for (std::size_t i = 1; i < n; ++i) lo = std::min(lo, at(i).offset_s);
