@@ -11,7 +11,7 @@ if(have_sim)
   target_link_libraries(flydar_rate_bench_scenarios PUBLIC flydar_sim_core)
 endif()
 flydar_add_bench(rate-accuracy SOURCES accuracy.cpp DEPS flydar_rate_bench_scenarios CLI11::CLI11)
-flydar_add_bench(rate-throughput SOURCES throughput.cpp DEPS flydar_rate_bench_scenarios)
+flydar_add_bench(rate-throughput SOURCES throughput.cpp DEPS flydar_rate_bench_scenarios CLI11::CLI11)
 flydar_add_bench(rate-latency SOURCES latency.cpp
   DEPS flydar_rate_synthetic flydar_dds flydar_msgs flydar_test_support CLI11::CLI11)
 add_dependencies(bench-rate-latency flydar-imu-gateway flydar-rate-estimator)
