@@ -1,5 +1,6 @@
 #include "flydar/rate_estimator/quadrature_tracker.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -106,36 +107,36 @@ void QuadratureTracker::predict(double dt) {
   p_[kGs][kGs] += config_.tilt_walk * config_.tilt_walk * dt;
 }
 
-double QuadratureTracker::update(double innovation, const double h[kN], double r, int frozen) {
-  // h is sparse (2 to 5 entries): P h' over its non-zero entries only.
-  int nz[kN];
-  int n = 0;
-  for (int j = 0; j < kN; ++j)
-    if (h[j] != 0.0) nz[n++] = j;
-  double ph[kN];
+double QuadratureTracker::update(double innovation, const double h[kN], double r, double* variance) {
+  // Fixed-size views of the state and its covariance (the arrays stay plain members).
+  using Vec = Eigen::Matrix<double, kN, 1>;
+  Eigen::Map<Eigen::Matrix<double, kN, kN, Eigen::RowMajor>> p(&p_[0][0]);
+  // v = P h'. P is symmetric, so v is the sum of the rows h selects (h has 3 or 4 non-zero entries).
+  Vec v = Vec::Zero();
   double s = r;
-  for (int i = 0; i < kN; ++i) {
-    double v = 0;
-    for (int k = 0; k < n; ++k) v += p_[i][nz[k]] * h[nz[k]];
-    ph[i] = v;
-  }
-  for (int k = 0; k < n; ++k) s += h[nz[k]] * ph[nz[k]];
+  for (int k = 0; k < kN; ++k)
+    if (h[k] != 0.0) v.noalias() += h[k] * p.row(k).transpose();
+  for (int k = 0; k < kN; ++k)
+    if (h[k] != 0.0) s += h[k] * v[k];
+  if (variance) *variance = s;
   if (!(s > 0) || !std::isfinite(innovation)) {
     count_event("numerical");
     return 1e12;
   }
   const double nis = innovation * innovation / s;
   if (nis > config_.gate_sigma * config_.gate_sigma) return nis;
-  // Gain; the timing offset d is corrected only while correct_timing_ (estimate_timing, the rate
-  // not changing violently); otherwise it is a "consider" parameter (its uncertainty is in s, it
-  // is not corrected, its cross-covariances are: P' = P - K v' - v K' + K s K', v = P h');
-  // `frozen` may name one more.
-  double k[kN];
-  for (int i = 0; i < kN; ++i) k[i] = (i == frozen || (i == kD && !correct_timing_)) ? 0.0 : ph[i] / s;
-  for (int i = 0; i < kN; ++i) x_[i] += k[i] * innovation;
-  for (int i = 0; i < kN; ++i) {
-    for (int j = i; j < kN; ++j) p_[i][j] = p_[j][i] = p_[i][j] - k[i] * ph[j] - ph[i] * k[j] + k[i] * k[j] * s;
-  }
+  // Gain k = v / s; the timing offset d is corrected only while correct_timing_ (estimate_timing,
+  // the rate not changing violently); otherwise it is a "consider" parameter: k_d = 0, its
+  // uncertainty is in s, its cross-covariances are updated. With P' = P - k v' - v k' + k s k'
+  // that is P' = P - v v' / s everywhere except P_dd, which keeps its value.
+  const bool consider = !correct_timing_;
+  const double d = x_[kD];
+  Eigen::Map<Vec>(x_) += v * (innovation / s);
+  if (consider) x_[kD] = d;
+  const double p_dd = p_[kD][kD];
+  const Vec a = v / std::sqrt(s);  // P -= a a': a_i a_j = a_j a_i, P stays exactly symmetric
+  p.noalias() -= a * a.transpose();
+  if (consider) p_[kD][kD] = p_dd;
   return nis;
 }
 
@@ -239,11 +240,10 @@ void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
   h[kGc] = cp;
   h[kGs] = sp;
   const double innovation = z - (r * w * w + x_[kE] + x_[kGc] * cp + x_[kGs] * sp);
-  double hph = 0;
-  for (int i = 0; i < kN; ++i)
-    for (int j = 0; j < kN; ++j) hph += h[i] * p_[i][j] * h[j];
   const double noise = accel_noise_m_s2();
-  double nis = update(innovation, h, noise * noise);
+  double var = 0;  // innovation variance h P h' + r
+  double nis = update(innovation, h, noise * noise, &var);
+  const double hph = var - noise * noise;
   if (nis > config_.gate_sigma * config_.gate_sigma) {
     // Either an outlier (a knock) or the rate jumped. Two surprises in a row with the same sign:
     // a jump; widen the rate and its target by the implied change and take the reading.

@@ -122,9 +122,10 @@ class QuadratureTracker final : public Estimator {
 
  private:
   void predict(double dt);
-  // Scalar update: innovation z - h(x), measurement row h, variance r; the timing offset (and
-  // state `frozen`, if >= 0) is not corrected. Returns the NIS; beyond the gate nothing changes.
-  double update(double innovation, const double h[kN], double r, int frozen = -1);
+  // Scalar update: innovation z - h(x), measurement row h, variance r; the timing offset is not
+  // corrected unless correct_timing_. Returns the NIS (and, if asked, the innovation variance
+  // h P h' + r before the update); beyond the gate nothing changes.
+  double update(double innovation, const double h[kN], double r, double* variance = nullptr);
   void acquire(double t, double phase, double age, double age_var);
   void lose(const char* why);
   bool gyro_usable(const ImuInput& s);
