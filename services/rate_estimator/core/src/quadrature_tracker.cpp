@@ -7,12 +7,10 @@
 
 #include "flydar/common/frames.hpp"
 #include "flydar/common/time.hpp"
+#include "angle.hpp"
 
 namespace flydar::rate {
 namespace {
-// Fast paths of the angle wraps (the arguments are almost always in range already).
-inline double wrap_pi_fast(double a) { return (a > -kPi && a <= kPi) ? a : wrap_pi(a); }
-inline double wrap_2pi_fast(double a) { return (a >= 0 && a < kTwoPi) ? a : wrap_2pi(a); }
 enum : int { kPsi = 0, kW = 1, kC = 2, kB = 3, kD = 4, kE = 5, kGc = 6, kGs = 7 };
 }
 
@@ -23,11 +21,9 @@ QuadratureTracker::QuadratureTracker(const QuadratureTrackerConfig& config)
       centripetal_(config.centripetal),
       calib_(config.timing_calibration) {
   // The timing calibrator re-computes phases of stored readings with the current iron fit.
-  phase_of_ = [this](double mx, double my, double& phase) {
+  unit_of_ = [this](double mx, double my, double& ux, double& uy) {
     if (!iron_.valid()) return false;
-    double ux = 0, uy = 0;
     iron_.apply(mx, my, ux, uy);
-    phase = std::atan2(-uy, ux);
     return true;
   };
   reset();
@@ -280,7 +276,7 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   // As the iron calibration matures (fits 16, 32, 64, ..., then every 1024), earlier runs are
   // re-evaluated with it.
   if (iron_.fits() >= next_refresh_fits_) {
-    calib_.refresh(phase_of_);
+    calib_.refresh(unit_of_);
     next_refresh_fits_ = next_refresh_fits_ < 1024 ? 2 * next_refresh_fits_ : next_refresh_fits_ + 1024;
   }
   const double prior = (when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0) +
@@ -366,7 +362,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   // The timing calibrator runs on its own whenever the gyro is trusted, from the first sample:
   // a spin-up is its best input (the rate changes most), and it comes before the filter locks.
   // It keeps the raw readings, so the iron fit need not exist yet.
-  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh, phase_of_);
+  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh, unit_of_);
   if (running_ && usable && s.gyro_fresh) update_gyro(t, std::min(interval, 0.1));
   if (running_ && config_.use_centripetal && s.accel_fresh && centripetal_.valid()) {
     const double lim = 0.98 * config_.accel_range_m_s2;
@@ -376,7 +372,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   if (!s.mag_fresh) return;
   if (usable && s.gyro_fresh) {
     calib_.on_mag(t, when.age_s + gyro_lead(), s.mag_x, s.mag_y, gyro_ + (have_bias_ ? x_[kB] : 0.0), when.range_s,
-                  when.shift_s, phase_of_);
+                  when.shift_s, unit_of_);
   }
   if (running_ && t - last_mag_t_ > config_.gap_s) lose("mag_gap");
   last_mag_t_ = t;

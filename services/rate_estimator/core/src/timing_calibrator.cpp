@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "flydar/common/frames.hpp"
+#include "angle.hpp"
 
 namespace flydar::rate {
 
@@ -28,9 +28,9 @@ void TimingCalibrator::start_run() {
   next_evaluation_ = static_cast<std::size_t>(std::max(config_.evaluate_every, 1));
 }
 
-void TimingCalibrator::on_gyro(double /*t*/, double dt, double w, bool trusted, const PhaseOf& phase_of) {
+void TimingCalibrator::on_gyro(double /*t*/, double dt, double w, bool trusted, const UnitOf& unit_of) {
   if (!trusted) {
-    if (in_run_) end_run(phase_of);
+    if (in_run_) end_run(unit_of);
     return;
   }
   if (!in_run_) {
@@ -38,13 +38,14 @@ void TimingCalibrator::on_gyro(double /*t*/, double dt, double w, bool trusted, 
     heading_ = 0;
     start_run();
   } else {
-    heading_ += w * dt;  // w: the mean rate over the interval (PX4 integrates the gyro)
+    heading_ = wrap_pi_fast(heading_ + w * dt);  // w: the mean rate over the interval (PX4 integrates
+                                                 // the gyro); only its value modulo a turn matters
   }
   g_ = w;
 }
 
 void TimingCalibrator::on_mag(double t, double age, double mx, double my, double w, double model_range,
-                              double model_shift, const PhaseOf& phase_of) {
+                              double model_shift, const UnitOf& unit_of) {
   if (!in_run_) return;
   if (run_.empty()) {
     run_range_ = model_range;
@@ -73,56 +74,64 @@ void TimingCalibrator::on_mag(double t, double age, double mx, double my, double
       spread2 > config_.min_rate_spread * config_.min_rate_spread) {
     // Long enough, and the rate changed enough in it to count: closed here and a new run begins
     // (the gyro heading carries on).
-    end_run(phase_of);
+    end_run(unit_of);
     in_run_ = true;
     return;
   }
   if (++run_count_ >= next_evaluation_) {
-    combine(phase_of);
+    combine(unit_of);
     const auto full = static_cast<std::size_t>(config_.max_run_samples);
     next_evaluation_ = std::min(2 * next_evaluation_, next_evaluation_ + full);
   }
 }
 
-bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t head, const PhaseOf& phase_of,
-                                    double& eps, double& var) const {
-  const std::size_t n = run.size();
-  if (n < 10) return false;
-  // In time order (the ring may have wrapped).
-  auto at = [&](std::size_t i) -> const Sample& { return run[(head + i) % n]; };
+namespace {
+// The least-squares fit of one run, with NH harmonics and (MF) the motor's field: the size of the
+// normal equations, np = 3 + 2 NH (+ 2), fixed at compile time, so that each sample's outer product
+// is a few vector operations. at(i) gives the run's samples in time order.
+template <int NH, bool MF, class At>
+bool fit_run(std::size_t n, const At& at, const TimingCalibrator::UnitOf& unit_of, double min_rate_spread,
+             double& eps, double& var) {
+  constexpr int NP = 3 + 2 * NH + (MF ? 2 : 0);
+  using Matrix = Eigen::Matrix<double, NP, NP>;
+  using Vector = Eigen::Matrix<double, NP, 1>;
+  Matrix am = Matrix::Zero();
+  Vector bv = Vector::Zero(), x;
   const double t0 = at(0).t;
-  if (at(n - 1).t - t0 < config_.min_run_s) return false;
-  // Regressors: 1, t, w and, for the iron calibration's residual errors (hard iron: first harmonic
-  // of the heading, soft iron: second), cos k phi, sin k phi for k = 1..harmonics.
-  const int nh = std::clamp(config_.harmonics, 0, 4);
-  const int np = 3 + 2 * nh + (config_.motor_field ? 2 : 0);
-  Eigen::MatrixXd am = Eigen::MatrixXd::Zero(np, np);
-  Eigen::VectorXd bv = Eigen::VectorXd::Zero(np), x(np);
   double yy = 0, sum_w = 0, sum_w2 = 0;
   double last = 0;
   bool have = false;
   std::size_t used = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const Sample& s = at(i);
-    double phase = 0;
-    if (!phase_of(s.mx, s.my, phase)) continue;
-    double y = wrap_pi(phase - s.gyro_heading);
-    if (have) y = last + wrap_pi(y - last);  // unwrapped through the run
+    const auto& s = at(i);
+    double ux = 0, uy = 0;
+    if (!unit_of(s.mx, s.my, ux, uy)) continue;
+    const double phase = std::atan2(-uy, ux);
+    double y = wrap_pi_fast(phase - s.gyro_heading);
+    if (have) y = last + wrap_pi_fast(y - last);  // unwrapped through the run
     last = y;
     have = true;
+    // Regressors: 1, t, w; cos k phi, sin k phi for k = 1..nh (from the unit vector by the
+    // angle-addition recurrence); w^2 cos phi, w^2 sin phi.
+    const double radius = std::sqrt(ux * ux + uy * uy);
+    const double c1 = radius > 0 ? ux / radius : 1.0, s1 = radius > 0 ? -uy / radius : 0.0;
     x(0) = 1.0;
     x(1) = s.t - t0;
     x(2) = s.w;
-    for (int k = 1; k <= nh; ++k) {
-      x(1 + 2 * k) = std::cos(k * phase);
-      x(2 + 2 * k) = std::sin(k * phase);
+    double ck = c1, sk = s1;
+    for (int k = 1; k <= NH; ++k) {
+      x(1 + 2 * k) = ck;
+      x(2 + 2 * k) = sk;
+      const double next = ck * c1 - sk * s1;
+      sk = sk * c1 + ck * s1;
+      ck = next;
     }
-    if (config_.motor_field) {
-      x(3 + 2 * nh) = s.w * s.w * std::cos(phase);
-      x(4 + 2 * nh) = s.w * s.w * std::sin(phase);
+    if constexpr (MF) {
+      x(3 + 2 * NH) = s.w * s.w * c1;
+      x(4 + 2 * NH) = s.w * s.w * s1;
     }
-    am.selfadjointView<Eigen::Lower>().rankUpdate(x);
-    bv += x * y;
+    am.noalias() += x * x.transpose();
+    bv.noalias() += x * y;
     yy += y * y;
     sum_w += s.w;
     sum_w2 += s.w * s.w;
@@ -132,42 +141,65 @@ bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t 
   const double nu = static_cast<double>(used);
   const double mean_w = sum_w / nu;
   const double var_w = sum_w2 / nu - mean_w * mean_w;
-  if (!(var_w > config_.min_rate_spread * config_.min_rate_spread)) return false;
-  am = am.selfadjointView<Eigen::Lower>();
-  Eigen::LDLT<Eigen::MatrixXd> ldlt(am);
+  if (!(var_w > min_rate_spread * min_rate_spread)) return false;
+  Eigen::LDLT<Matrix> ldlt(am);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
-  const Eigen::VectorXd p = ldlt.solve(bv);
+  const Vector p = ldlt.solve(bv);
   const double rss = std::max(yy - p.dot(bv), 0.0);
-  const double sigma2 = rss / std::max(nu - np, 1.0);
-  Eigen::VectorXd e2 = Eigen::VectorXd::Zero(np);
-  e2(2) = 1.0;
+  const double sigma2 = rss / std::max(nu - NP, 1.0);
+  const Vector e2 = Vector::Unit(2);
   eps = -p(2);
   var = ldlt.solve(e2)(2) * sigma2;
   return std::isfinite(eps) && var > 0;
 }
+}  // namespace
 
-void TimingCalibrator::refresh(const PhaseOf& phase_of) {
+bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t head, const UnitOf& unit_of,
+                                    double& eps, double& var) const {
+  const std::size_t n = run.size();
+  if (n < 10) return false;
+  // In time order (the ring may have wrapped).
+  auto at = [&](std::size_t i) -> const Sample& { return run[(head + i) % n]; };
+  if (at(n - 1).t - at(0).t < config_.min_run_s) return false;
+  // Regressors: 1, t, w and, for the iron calibration's residual errors (hard iron: first harmonic
+  // of the heading, soft iron: second), cos k phi, sin k phi for k = 1..harmonics, and the motor's
+  // field (below).
+  const int nh = std::clamp(config_.harmonics, 0, 4);
+  const double spread = config_.min_rate_spread;
+  auto fit = [&]<bool MF>() {
+    switch (nh) {
+      case 0: return fit_run<0, MF>(n, at, unit_of, spread, eps, var);
+      case 1: return fit_run<1, MF>(n, at, unit_of, spread, eps, var);
+      case 2: return fit_run<2, MF>(n, at, unit_of, spread, eps, var);
+      case 3: return fit_run<3, MF>(n, at, unit_of, spread, eps, var);
+      default: return fit_run<4, MF>(n, at, unit_of, spread, eps, var);
+    }
+  };
+  return config_.motor_field ? fit.operator()<true>() : fit.operator()<false>();
+}
+
+void TimingCalibrator::refresh(const UnitOf& unit_of) {
   info_ = retired_info_;
   weighted_ = retired_weighted_;
   for (Run& r : closed_) {
     double eps = 0, var = 0;
-    if (run_estimate(r.samples, 0, phase_of, eps, var) && var < r.var) {
+    if (run_estimate(r.samples, 0, unit_of, eps, var) && var < r.var) {
       r.eps = eps;
       r.var = var;
     }
     info_ += 1.0 / r.var;
     weighted_ += (r.eps - r.shift_at) / r.var;
   }
-  combine(phase_of);
+  combine(unit_of);
 }
 
-void TimingCalibrator::combine(const PhaseOf& phase_of) {
+void TimingCalibrator::combine(const UnitOf& unit_of) {
   double eps = 0, var = 0;
   // Closed runs measured the offset against the sample-instant model of their time; the model has
   // moved its instants by total_shift_ - shift_at since (an instant later by s is an age shorter
   // by s: the offset to add grows by s).
   double info = info_, weighted = weighted_ + total_shift_ * info_;
-  if (in_run_ && run_estimate(run_, run_head_, phase_of, eps, var)) {
+  if (in_run_ && run_estimate(run_, run_head_, unit_of, eps, var)) {
     info += 1.0 / var;
     weighted += eps / var;
   }
@@ -178,10 +210,10 @@ void TimingCalibrator::combine(const PhaseOf& phase_of) {
   }
 }
 
-void TimingCalibrator::end_run(const PhaseOf& phase_of) {
+void TimingCalibrator::end_run(const UnitOf& unit_of) {
   in_run_ = false;
   double eps = 0, var = 0;
-  if (run_estimate(run_, run_head_, phase_of, eps, var)) {
+  if (run_estimate(run_, run_head_, unit_of, eps, var)) {
     info_ += 1.0 / var;
     weighted_ += (eps - total_shift_) / var;
     ++runs_used_;
@@ -200,7 +232,7 @@ void TimingCalibrator::end_run(const PhaseOf& phase_of) {
     }
   }
   start_run();
-  combine(phase_of);
+  combine(unit_of);
 }
 
 }  // namespace flydar::rate

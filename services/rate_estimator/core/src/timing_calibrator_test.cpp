@@ -11,9 +11,10 @@ using namespace flydar;
 using flydar::rate::TimingCalibrator;
 
 namespace {
-// An undistorted magnetometer: the reading (cos psi, -sin psi) has phase psi.
-const TimingCalibrator::PhaseOf kIdentity = [](double mx, double my, double& phase) {
-  phase = std::atan2(-my, mx);
+// An undistorted magnetometer: the reading (cos psi, -sin psi) is on the unit circle, phase psi.
+const TimingCalibrator::UnitOf kIdentity = [](double mx, double my, double& ux, double& uy) {
+  ux = mx;
+  uy = my;
   return true;
 };
 

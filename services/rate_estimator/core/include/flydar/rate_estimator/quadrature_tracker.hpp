@@ -142,7 +142,7 @@ class QuadratureTracker final : public Estimator {
   MagTiming timing_;
   CentripetalModel centripetal_;
   TimingCalibrator calib_;
-  TimingCalibrator::PhaseOf phase_of_;
+  TimingCalibrator::UnitOf unit_of_;
   std::uint64_t next_refresh_fits_ = 16;
   NorthCrossings north_;
 

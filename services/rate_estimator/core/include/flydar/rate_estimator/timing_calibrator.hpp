@@ -49,23 +49,23 @@ struct TimingCalibratorConfig {
 
 class TimingCalibrator {
  public:
-  // Phase (heading) of a raw magnetometer reading with the current iron calibration; false if
-  // there is none yet.
-  using PhaseOf = std::function<bool(double mx, double my, double& phase)>;
+  // A raw magnetometer reading mapped onto the unit circle by the current iron calibration (its
+  // phase atan2(-uy, ux) is the heading); false if there is none yet.
+  using UnitOf = std::function<bool(double mx, double my, double& ux, double& uy)>;
 
   explicit TimingCalibrator(const TimingCalibratorConfig& config = {});
   // Every IMU sample: the gyro (if trusted) integrates the heading; dt since the previous sample;
   // w the gyro's mean rate over that interval.
-  void on_gyro(double t, double dt, double w, bool trusted, const PhaseOf& phase_of);
+  void on_gyro(double t, double dt, double w, bool trusted, const UnitOf& unit_of);
   // A raw magnetometer reading at model instant t - age (t: the IMU sample carrying it), with
   // the rate w. model_range: the sample-instant model's uncertainty, model_shift how far it moved
   // its instants since the previous reading (MagTiming::Estimate::shift_s); when it narrows or
   // moves them by max_model_shift_s net, the instants of the run so far are not those of the model
   // any more, and the run starts again.
   void on_mag(double t, double age, double mx, double my, double w, double model_range, double model_shift,
-              const PhaseOf& phase_of);
+              const UnitOf& unit_of);
   // Re-evaluates every kept run with the current iron calibration (call when it has improved).
-  void refresh(const PhaseOf& phase_of);
+  void refresh(const UnitOf& unit_of);
   // Combined estimate of the runs alone (0 until a run counted).
   double offset_s() const { return offset_; }
   // With a zero-mean prior of variance prior_var (what the sample-instant model says): the
@@ -86,14 +86,14 @@ class TimingCalibrator {
     double shift_at = 0;          // total model shift when it closed
   };
   void start_run();
-  void end_run(const PhaseOf& phase_of);
-  bool run_estimate(const std::vector<Sample>& run, std::size_t head, const PhaseOf& phase_of, double& eps,
+  void end_run(const UnitOf& unit_of);
+  bool run_estimate(const std::vector<Sample>& run, std::size_t head, const UnitOf& unit_of, double& eps,
                     double& var) const;
-  void combine(const PhaseOf& phase_of);
+  void combine(const UnitOf& unit_of);
 
   TimingCalibratorConfig config_;
   bool in_run_ = false;
-  double heading_ = 0;  // gyro-integrated heading in the run
+  double heading_ = 0;  // gyro-integrated heading in the run, wrapped to (-pi, pi]
   double g_ = 0;        // latest gyro (mean rate over the last IMU interval)
   double run_range_ = 0;
   double run_shift_ = 0;  // net model shift in the run
