@@ -32,19 +32,25 @@ double MagTiming::period_s() const {
 }
 
 bool MagTiming::clip_half_plane(double a, double b, double c) {
-  scratch_.clear();
+  // Sutherland-Hodgman against one line: a convex n-gon becomes at most an (n+1)-gon.
   const std::size_t n = poly_.size();
+  if (n == 0) return false;
+  scratch_.resize(n + 1);
+  std::size_t m = 0;
+  const double f0 = a * poly_[0].period + b * poly_[0].offset - c;
+  double fp = f0;
   for (std::size_t i = 0; i < n; ++i) {
     const Vertex& p = poly_[i];
-    const Vertex& q = poly_[(i + 1) % n];
-    const double fp = a * p.period + b * p.offset - c;
-    const double fq = a * q.period + b * q.offset - c;
-    if (fp <= 0) scratch_.push_back(p);
+    const Vertex& q = poly_[i + 1 == n ? 0 : i + 1];
+    const double fq = i + 1 == n ? f0 : a * q.period + b * q.offset - c;
+    if (fp <= 0) scratch_[m++] = p;
     if ((fp < 0 && fq > 0) || (fp > 0 && fq < 0)) {
       const double s = fp / (fp - fq);
-      scratch_.push_back({p.period + s * (q.period - p.period), p.offset + s * (q.offset - p.offset)});
+      scratch_[m++] = {p.period + s * (q.period - p.period), p.offset + s * (q.offset - p.offset)};
     }
+    fp = fq;
   }
+  scratch_.resize(m);
   poly_.swap(scratch_);
   return poly_.size() >= 3;
 }

@@ -103,17 +103,15 @@ void QuadratureTracker::predict(double dt) {
   p_[kGs][kGs] += config_.tilt_walk * config_.tilt_walk * dt;
 }
 
-double QuadratureTracker::update(double innovation, const double h[kN], double r, double* variance) {
+double QuadratureTracker::update(double innovation, const Row& h, double r, double* variance) {
   // Fixed-size views of the state and its covariance (the arrays stay plain members).
   using Vec = Eigen::Matrix<double, kN, 1>;
   Eigen::Map<Eigen::Matrix<double, kN, kN, Eigen::RowMajor>> p(&p_[0][0]);
-  // v = P h'. P is symmetric, so v is the sum of the rows h selects (h has 3 or 4 non-zero entries).
+  // v = P h'. P is symmetric, so v is the sum of the rows h selects.
   Vec v = Vec::Zero();
   double s = r;
-  for (int k = 0; k < kN; ++k)
-    if (h[k] != 0.0) v.noalias() += h[k] * p.row(k).transpose();
-  for (int k = 0; k < kN; ++k)
-    if (h[k] != 0.0) s += h[k] * v[k];
+  for (int k = 0; k < h.n; ++k) v.noalias() += h.value[k] * p.row(h.index[k]).transpose();
+  for (int k = 0; k < h.n; ++k) s += h.value[k] * v[h.index[k]];
   if (variance) *variance = s;
   if (!(s > 0) || !std::isfinite(innovation)) {
     count_event("numerical");
@@ -202,10 +200,7 @@ void QuadratureTracker::update_gyro(double t, double interval) {
   // PX4 reports the gyro averaged over the IMU interval: the rate at the centre of the window,
   // w(t - a) = w - a (c - w) / tau (a = gyro_lag()).
   const double k = gyro_lag(interval) / config_.rate_time_constant_s;
-  double h[kN] = {};
-  h[kW] = 1 + k;
-  h[kC] = -k;
-  h[kB] = -1;
+  const Row h = Row()(kW, 1 + k)(kC, -k)(kB, -1);
   const double r = config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
   const double innovation = gyro_ - ((1 + k) * x_[kW] - k * x_[kC] - x_[kB]);
   double nis = update(innovation, h, r);
@@ -229,12 +224,9 @@ void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
   const double r = centripetal_.radius_m();
   const double w = x_[kW];
   const double cp = std::cos(x_[kPsi]), sp = std::sin(x_[kPsi]);
-  double h[kN] = {};
   // (Not differentiated in psi: the gravity terms are unknown, they must not steer the heading.)
-  h[kW] = 2.0 * r * w;
-  h[kE] = 1.0;
-  h[kGc] = cp;
-  h[kGs] = sp;
+  const double h_w = 2.0 * r * w;
+  const Row h = Row()(kW, h_w)(kE, 1.0)(kGc, cp)(kGs, sp);
   const double innovation = z - (r * w * w + x_[kE] + x_[kGc] * cp + x_[kGs] * sp);
   const double noise = accel_noise_m_s2();
   double var = 0;  // innovation variance h P h' + r
@@ -246,12 +238,12 @@ void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
     const int sign = innovation > 0 ? 1 : -1;
     accel_surprises_ = (accel_surprise_sign_ == sign) ? accel_surprises_ + 1 : 1;
     accel_surprise_sign_ = sign;
-    if (accel_surprises_ < 2 || std::abs(h[kW]) < 1e-6) {
+    if (accel_surprises_ < 2 || std::abs(h_w) < 1e-6) {
       count_event("accel_gated");
       return;
     }
     count_event("accel_jump");
-    const double dw = innovation / h[kW];
+    const double dw = innovation / h_w;
     const double add = dw * dw;
     p_[kW][kW] += add;
     p_[kC][kC] += add;
@@ -302,11 +294,7 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   const double w = x_[kW];
   // psi(t - lag) = psi - w lag + (dw/dt) lag^2 / 2, dw/dt = (c - w) / tau.
   const double k = 0.5 * lag * lag / config_.rate_time_constant_s;
-  double h[kN] = {};
-  h[kPsi] = 1;
-  h[kW] = -lag - k;
-  h[kC] = k;
-  h[kD] = -w;
+  const Row h = Row()(kPsi, 1.0)(kW, -lag - k)(kC, k)(kD, -w);
   const double predicted = x_[kPsi] - lag * w + k * (x_[kC] - w);
   const double innovation = wrap_pi_fast(phase - predicted);
   const double noise = phase_noise_rad();

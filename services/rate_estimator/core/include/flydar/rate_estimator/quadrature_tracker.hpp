@@ -122,10 +122,22 @@ class QuadratureTracker final : public Estimator {
 
  private:
   void predict(double dt);
+  // A measurement row: at most four non-zero entries, in increasing state order.
+  struct Row {
+    int n = 0;
+    int index[4] = {};
+    double value[4] = {};
+    Row& operator()(int i, double v) {
+      index[n] = i;
+      value[n] = v;
+      ++n;
+      return *this;
+    }
+  };
   // Scalar update: innovation z - h(x), measurement row h, variance r; the timing offset is not
   // corrected unless correct_timing_. Returns the NIS (and, if asked, the innovation variance
   // h P h' + r before the update); beyond the gate nothing changes.
-  double update(double innovation, const double h[kN], double r, double* variance = nullptr);
+  double update(double innovation, const Row& h, double r, double* variance = nullptr);
   void acquire(double t, double phase, double age, double age_var);
   void lose(const char* why);
   bool gyro_usable(const ImuInput& s);
