@@ -93,10 +93,24 @@ template <int NH, bool MF, class At>
 bool fit_run(std::size_t n, const At& at, const TimingCalibrator::UnitOf& unit_of, double min_rate_spread,
              double& eps, double& var) {
   constexpr int NP = 3 + 2 * NH + (MF ? 2 : 0);
+  constexpr int kBatch = 16;  // samples per rank-kBatch update of the normal equations
   using Matrix = Eigen::Matrix<double, NP, NP>;
   using Vector = Eigen::Matrix<double, NP, 1>;
   Matrix am = Matrix::Zero();
-  Vector bv = Vector::Zero(), x;
+  Vector bv = Vector::Zero();
+  Eigen::Matrix<double, NP, kBatch, Eigen::RowMajor> xb;  // regressors of the batch, one column each
+  Eigen::Matrix<double, kBatch, 1> yb;
+  int nb = 0;
+  auto flush = [&] {
+    if (nb == 0) return;
+    xb.rightCols(kBatch - nb).setZero();
+    yb.tail(kBatch - nb).setZero();
+    for (int r = 0; r < NP; ++r) {  // lower triangle: dot products of the regressors' rows
+      for (int c = 0; c <= r; ++c) am(r, c) += xb.row(r).dot(xb.row(c));
+      bv(r) += xb.row(r).dot(yb.transpose());
+    }
+    nb = 0;
+  };
   const double t0 = at(0).t;
   double yy = 0, sum_w = 0, sum_w2 = 0;
   double last = 0;
@@ -115,6 +129,7 @@ bool fit_run(std::size_t n, const At& at, const TimingCalibrator::UnitOf& unit_o
     // angle-addition recurrence); w^2 cos phi, w^2 sin phi.
     const double radius = std::sqrt(ux * ux + uy * uy);
     const double c1 = radius > 0 ? ux / radius : 1.0, s1 = radius > 0 ? -uy / radius : 0.0;
+    auto x = xb.col(nb);
     x(0) = 1.0;
     x(1) = s.t - t0;
     x(2) = s.w;
@@ -130,18 +145,20 @@ bool fit_run(std::size_t n, const At& at, const TimingCalibrator::UnitOf& unit_o
       x(3 + 2 * NH) = s.w * s.w * c1;
       x(4 + 2 * NH) = s.w * s.w * s1;
     }
-    am.noalias() += x * x.transpose();
-    bv.noalias() += x * y;
+    yb(nb) = y;
+    if (++nb == kBatch) flush();
     yy += y * y;
     sum_w += s.w;
     sum_w2 += s.w * s.w;
     ++used;
   }
+  flush();
   if (used < 10) return false;
   const double nu = static_cast<double>(used);
   const double mean_w = sum_w / nu;
   const double var_w = sum_w2 / nu - mean_w * mean_w;
   if (!(var_w > min_rate_spread * min_rate_spread)) return false;
+  am.template triangularView<Eigen::StrictlyUpper>() = am.transpose();
   Eigen::LDLT<Matrix> ldlt(am);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
   const Vector p = ldlt.solve(bv);
