@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "flydar/common/frames.hpp"
+#include "angle.hpp"
 
 namespace flydar::rate {
 
@@ -39,9 +39,10 @@ void IronCalibration::add(double mx, double my) {
 void IronCalibration::accumulate(double mx, double my) {
   const double x = (mx - ref_x_) / scale_, y = (my - ref_y_) / scale_;
   const double v[5] = {x * x, x * y, y * y, x, y};
+  const double lambda = lambda_;  // (a local: the stores below cannot change it)
   for (int i = 0; i < 5; ++i) {
-    r_[i] = lambda_ * r_[i] + v[i];
-    for (int j = i; j < 5; ++j) m_[i][j] = lambda_ * m_[i][j] + v[i] * v[j];
+    r_[i] = lambda * r_[i] + v[i];
+    for (int j = i; j < 5; ++j) m_[i][j] = lambda * m_[i][j] + v[i] * v[j];
   }
 }
 
@@ -113,7 +114,7 @@ bool IronCalibration::first_fit() {
 void IronCalibration::update_coverage(double mx, double my) {
   // Around the current centre (or the reference before the first fit).
   const double ox = valid_ ? cx_ : ref_x_, oy = valid_ ? cy_ : ref_y_;
-  const double a = wrap_2pi(std::atan2(my - oy, mx - ox));
+  const double a = wrap_2pi_fast(std::atan2(my - oy, mx - ox));
   const auto bin = std::min(static_cast<int>(a / kTwoPi * config_.coverage_bins), config_.coverage_bins - 1);
   bin_seen_[static_cast<std::size_t>(bin)] = samples_;
 }

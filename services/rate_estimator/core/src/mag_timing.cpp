@@ -18,55 +18,79 @@ void MagTiming::reset() {
 
 void MagTiming::restart() {
   seed_.clear();
-  poly_.clear();
+  nv_ = 0;
   have_centre_ = false;
   ++restarts_;
   ++generation_;
 }
 
-double MagTiming::period_s() const {
-  if (poly_.empty()) return 0;
-  double s = 0;
-  for (const auto& v : poly_) s += v.period;
-  return s / static_cast<double>(poly_.size());
-}
+double MagTiming::period_s() const { return nv_ == 0 ? 0.0 : period_; }
 
-bool MagTiming::clip_half_plane(double a, double b, double c) {
-  // Sutherland-Hodgman against one line: a convex n-gon becomes at most an (n+1)-gon.
-  const std::size_t n = poly_.size();
+// Event i: lo < offset + (i - i0) * period <= hi (widened by the jitter). The polygon is clipped by
+// that strip in one pass (Sutherland-Hodgman against its two parallel lines): each edge keeps its
+// start if inside and adds its crossings of the two lines in the order it meets them.
+bool MagTiming::clip(const Event& e) {
+  const double k = static_cast<double>(e.index - ref_index_);
+  const double lower = e.lo - config_.jitter_s, upper = e.hi + config_.jitter_s;
+  const std::size_t n = nv_;
   if (n == 0) return false;
-  scratch_.resize(n + 1);
   std::size_t m = 0;
-  const double f0 = a * poly_[0].period + b * poly_[0].offset - c;
-  double fp = f0;
+  bool full = false;
+  auto put = [&](const Vertex& v) {
+    if (m < kMaxVertices) {
+      scratch_[m++] = v;
+    } else {
+      full = true;
+    }
+  };
+  auto cross = [&](const Vertex& p, const Vertex& q, double fp, double fq) {
+    const double s = fp / (fp - fq);
+    put({p.period + s * (q.period - p.period), p.offset + s * (q.offset - p.offset)});
+  };
+  const double g0 = poly_[0].offset + k * poly_[0].period;
+  double gp = g0;
   for (std::size_t i = 0; i < n; ++i) {
     const Vertex& p = poly_[i];
     const Vertex& q = poly_[i + 1 == n ? 0 : i + 1];
-    const double fq = i + 1 == n ? f0 : a * q.period + b * q.offset - c;
-    if (fp <= 0) scratch_[m++] = p;
-    if ((fp < 0 && fq > 0) || (fp > 0 && fq < 0)) {
-      const double s = fp / (fp - fq);
-      scratch_[m++] = {p.period + s * (q.period - p.period), p.offset + s * (q.offset - p.offset)};
+    const double gq = i + 1 == n ? g0 : q.offset + k * q.period;
+    if (gp <= upper && gp >= lower) put(p);
+    const double up = gp - upper, uq = gq - upper;  // > 0: above the strip
+    const double lp = lower - gp, lq = lower - gq;  // > 0: below it
+    const bool cross_up = (up < 0 && uq > 0) || (up > 0 && uq < 0);
+    const bool cross_low = (lp < 0 && lq > 0) || (lp > 0 && lq < 0);
+    if (cross_up && cross_low) {
+      // Through the whole strip: the line it meets first comes first.
+      if (gp > gq) {
+        cross(p, q, up, uq);
+        cross(p, q, lp, lq);
+      } else {
+        cross(p, q, lp, lq);
+        cross(p, q, up, uq);
+      }
+    } else if (cross_up) {
+      cross(p, q, up, uq);
+    } else if (cross_low) {
+      cross(p, q, lp, lq);
     }
-    fp = fq;
+    gp = gq;
   }
-  scratch_.resize(m);
-  poly_.swap(scratch_);
-  return poly_.size() >= 3;
-}
-
-// Event i: lo < offset + (i - i0) * period <= hi.
-bool MagTiming::clip(const Event& e) {
-  const double k = static_cast<double>(e.index - ref_index_);
-  const double j = config_.jitter_s;
-  return clip_half_plane(k, 1.0, e.hi + j) && clip_half_plane(-k, -1.0, -(e.lo - j));
+  // (A polygon of more than kMaxVertices vertices does not happen with a convex set clipped by
+  // strips short of rounding; should it, the model restarts as on an inconsistency.)
+  std::copy_n(scratch_.begin(), m, poly_.begin());
+  nv_ = m;
+  if (m < 3 || full) return false;
+  double sum = 0;
+  for (std::size_t i = 0; i < m; ++i) sum += poly_[i].period;
+  period_ = sum / static_cast<double>(m);
+  return true;
 }
 
 void MagTiming::instant_range(std::int64_t index, double& lo, double& hi) const {
   const double k = static_cast<double>(index - ref_index_);
   lo = std::numeric_limits<double>::infinity();
   hi = -lo;
-  for (const auto& v : poly_) {
+  for (std::size_t i = 0; i < nv_; ++i) {
+    const Vertex& v = poly_[i];
     const double t = v.offset + k * v.period;
     lo = std::min(lo, t);
     hi = std::max(hi, t);
@@ -79,10 +103,11 @@ void MagTiming::start_polygon() {
   const double guess = (0.5 * (b.lo + b.hi) - 0.5 * (a.lo + a.hi)) / static_cast<double>(b.index - a.index);
   ref_index_ = a.index;
   const double j = config_.jitter_s;
-  poly_ = {{guess * (1 - config_.period_span), a.lo - j},
-           {guess * (1 + config_.period_span), a.lo - j},
-           {guess * (1 + config_.period_span), a.hi + j},
-           {guess * (1 - config_.period_span), a.hi + j}};
+  poly_[0] = {guess * (1 - config_.period_span), a.lo - j};
+  poly_[1] = {guess * (1 + config_.period_span), a.lo - j};
+  poly_[2] = {guess * (1 + config_.period_span), a.hi + j};
+  poly_[3] = {guess * (1 - config_.period_span), a.hi + j};
+  nv_ = 4;
   for (const Event& e : seed_) {
     if (!clip(e)) {
       restart();
@@ -107,11 +132,11 @@ MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
   const double len = hi - lo;
   const Estimate fallback{0.5 * len, len * len / 12.0, false, len};
   if (fresh_fraction_ > config_.dense_fraction) {
-    if (!seed_.empty() || !poly_.empty()) restart();
+    if (!seed_.empty() || nv_ > 0) restart();
     return fallback;
   }
 
-  if (poly_.empty()) {
+  if (nv_ == 0) {
     // Number the events. A magnetometer slower than the IMU puts at most one sample in each IMU
     // interval, so consecutive fresh events are consecutive samples unless more than a period plus
     // an interval separates them (a lost sample). The period is guessed from how often messages
@@ -130,7 +155,7 @@ MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
     if (static_cast<int>(seed_.size()) >= config_.min_events) start_polygon();
     // The grid's period must agree with the fresh fraction: a wrong numbering can make a grid at the
     // IMU's own period look consistent.
-    if (!poly_.empty()) {
+    if (nv_ > 0) {
       const double guess = interval_mean_ / std::max(fresh_fraction_, 1e-3);
       if (std::abs(period_s() - guess) > 0.15 * guess) restart();
     }
@@ -144,7 +169,7 @@ MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
   const double next = 0.5 * (glo + ghi);
   const std::int64_t index = last_index_ + 1 + std::max<std::int64_t>(0, std::llround((hi - next) / period - 0.5));
   const Event e{index, lo, hi};
-  const double step = period_s() * static_cast<double>(index - last_index_);
+  const double step = period * static_cast<double>(index - last_index_);
   if (!clip(e) || t_s - start_t_ > config_.max_history_s) {
     // Inconsistent with everything so far: start again from this event.
     restart();

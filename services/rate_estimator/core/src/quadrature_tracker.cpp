@@ -69,18 +69,23 @@ void QuadratureTracker::predict(double dt) {
   const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
   x_[kPsi] = wrap_2pi_fast(x_[kPsi] + f01 * x_[kW] + f02 * x_[kC]);  // kept in [0, 2 pi)
   x_[kW] = f11 * x_[kW] + f12 * x_[kC];
-  // P = F P F' + Q; F is the identity except rows psi and w.
-  for (int j = 0; j < kN; ++j) {
-    const double r0 = p_[0][j] + f01 * p_[1][j] + f02 * p_[2][j];
-    const double r1 = f11 * p_[1][j] + f12 * p_[2][j];
-    p_[0][j] = r0;
-    p_[1][j] = r1;
-  }
-  for (int i = 0; i < kN; ++i) {
-    const double c0 = p_[i][0] + f01 * p_[i][1] + f02 * p_[i][2];
-    const double c1 = f11 * p_[i][1] + f12 * p_[i][2];
-    p_[i][0] = c0;
-    p_[i][1] = c1;
+  // P = F P F' + Q; F is the identity except rows psi and w. Rows 0 and 1 of F P (vectors); of
+  // F P F' the 2x2 block of psi and w is computed from them, and columns 0 and 1 of the other rows
+  // are those rows' transposes (P is symmetric).
+  using Row8 = Eigen::Matrix<double, 1, kN>;
+  Eigen::Map<Row8> p0(p_[0]), p1(p_[1]);
+  const Eigen::Map<const Row8> p2(p_[2]);
+  const Row8 r0 = p0 + f01 * p1 + f02 * p2;
+  const Row8 r1 = f11 * p1 + f12 * p2;
+  p0 = r0;
+  p1 = r1;
+  p_[0][0] = r0[0] + f01 * r0[1] + f02 * r0[2];
+  p_[0][1] = f11 * r0[1] + f12 * r0[2];
+  p_[1][0] = r1[0] + f01 * r1[1] + f02 * r1[2];
+  p_[1][1] = f11 * r1[1] + f12 * r1[2];
+  for (int i = 2; i < kN; ++i) {
+    p_[i][0] = r0[i];
+    p_[i][1] = r1[i];
   }
   // The target walks (a Wiener process of intensity sigma^2); through the first-order response
   // it reaches w and psi as its first and second integrals / tau (dt << tau).

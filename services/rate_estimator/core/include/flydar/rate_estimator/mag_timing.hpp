@@ -18,6 +18,8 @@
 // message fresh: the grid cannot be numbered).
 // Cf. set-membership clock-skew estimation in network time synchronisation: Moon, Skelly,
 // Towsley, "Estimation and removal of clock skew from network delay measurements", INFOCOM 1999.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -46,7 +48,7 @@ class MagTiming {
   void reset();
   std::uint64_t restarts() const { return restarts_; }
   double period_s() const;
-  bool locked() const { return !poly_.empty(); }
+  bool locked() const { return nv_ > 0; }
   // Incremented whenever the grid estimate starts or restarts (its centre may jump).
   std::uint64_t generation() const { return generation_; }
   double jitter_s() const { return config_.jitter_s; }
@@ -61,7 +63,6 @@ class MagTiming {
   };
   void start_polygon();
   bool clip(const Event& e);
-  bool clip_half_plane(double a, double b, double c);  // keeps a*period + b*offset <= c
   void instant_range(std::int64_t index, double& lo, double& hi) const;
   void restart();
 
@@ -74,7 +75,10 @@ class MagTiming {
   std::int64_t ref_index_ = 0;    // i0
   std::int64_t last_index_ = 0;
   double start_t_ = 0;
-  std::vector<Vertex> poly_, scratch_;
+  static constexpr std::size_t kMaxVertices = 64;
+  std::array<Vertex, kMaxVertices> poly_{}, scratch_{};  // the feasible polygon: nv_ vertices
+  std::size_t nv_ = 0;
+  double period_ = 0;             // mean period of the polygon's vertices
   std::uint64_t restarts_ = 0;
   std::uint64_t generation_ = 0;
   bool have_centre_ = false;
