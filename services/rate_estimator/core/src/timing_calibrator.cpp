@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "angle.hpp"
+#include "fast_math.hpp"
 
 namespace flydar::rate {
 
