@@ -7,7 +7,7 @@
 
 #include "flydar/common/frames.hpp"
 #include "flydar/common/time.hpp"
-#include "fast_math.hpp"
+#include "angle.hpp"
 
 namespace flydar::rate {
 namespace {
@@ -65,7 +65,7 @@ void QuadratureTracker::predict(double dt) {
   if (dt <= 0) return;
   // First-order rate response towards the target c:  w(t+dt) = c + (w - c) beta.
   const double tau = config_.rate_time_constant_s;
-  const double beta = exp_neg(dt / tau);
+  const double beta = std::exp(-dt / tau);
   const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
   x_[kPsi] = wrap_2pi_fast(x_[kPsi] + f01 * x_[kW] + f02 * x_[kC]);  // kept in [0, 2 pi)
   x_[kW] = f11 * x_[kW] + f12 * x_[kC];
@@ -492,7 +492,7 @@ RateOutput QuadratureTracker::tick(std::int64_t t_ns) {
   // Extrapolate to the tick (the prediction step on a copy; the filter is not touched).
   const double dt = t - t_;
   const double tau = config_.rate_time_constant_s;
-  const double beta = exp_neg(dt / tau);
+  const double beta = std::exp(-dt / tau);
   const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
   const double psi = x_[kPsi] + f01 * x_[kW] + f02 * x_[kC];
   const double w = f11 * x_[kW] + f12 * x_[kC];

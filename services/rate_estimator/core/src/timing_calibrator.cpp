@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fast_math.hpp"
+#include "angle.hpp"
 
 namespace flydar::rate {
 
