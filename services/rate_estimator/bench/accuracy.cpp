@@ -120,7 +120,12 @@ int main(int argc, char** argv) {
                  "the gateway's configured link latency (clock.min_latency_s), subtracted from arrivals")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  std::vector<std::string> ideal;
+  app.add_option("--sim-without", ideal,
+                 "simulator: leave out disturbances (tilt, motor-field, rate-noise), to see what sets the CRB ratio")
+      ->check(CLI::IsMember({"tilt", "motor-field", "rate-noise"}));
   CLI11_PARSE(app, argc, argv);
+  auto without = [&](const char* what) { return std::find(ideal.begin(), ideal.end(), what) != ideal.end(); };
   if (!config_path.empty()) {
     ConfigMap map = ConfigMap::load_file(config_path);
     load(map, g_config);
@@ -151,6 +156,9 @@ int main(int argc, char** argv) {
       so.synthetic = synthetic;
       so.transport_s = transport_ms * 1e-3;
       so.link_latency_s = link_ms * 1e-3;
+      so.no_tilt = without("tilt");
+      so.no_motor_field = without("motor-field");
+      so.no_rate_noise = without("rate-noise");
       bench::Scenario s;
       try {
         s = bench::make_scenario(name, so);

@@ -90,6 +90,9 @@ Scenario simulated(const std::string& name, const ScenarioOptions& o) {
   cfg.seed = o.seed;
   if (o.mag_hz > 0) cfg.mag.sample_rate_hz = o.mag_hz;
   cfg.mag.noise_gauss *= o.noise_scale;
+  if (o.no_tilt) cfg.flight.tilt_rms_deg = cfg.rig.tilt_rms_deg = 0.0;
+  if (o.no_motor_field) cfg.mag.interference_gauss.setZero();
+  if (o.no_rate_noise) cfg.flight.rate_noise_rms_hz = 0.0;
   const auto world = sim::World::load(cfg.world);
   const sim::Recording rec = sim::simulate(cfg, world, /*laser=*/false);
 
