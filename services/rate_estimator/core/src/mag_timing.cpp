@@ -36,7 +36,11 @@ bool MagTiming::clip(const Event& e) {
   if (n == 0) return false;
   std::size_t m = 0;
   bool full = false;
-  auto put = [&](const Vertex& v) {
+  // The new polygon's range of instants for this event comes out on the way (as instant_range).
+  double g_lo = std::numeric_limits<double>::infinity(), g_hi = -g_lo;
+  auto put = [&](const Vertex& v, double g) {
+    g_lo = std::min(g_lo, g);
+    g_hi = std::max(g_hi, g);
     if (m < kMaxVertices) {
       scratch_[m++] = v;
     } else {
@@ -45,7 +49,8 @@ bool MagTiming::clip(const Event& e) {
   };
   auto cross = [&](const Vertex& p, const Vertex& q, double fp, double fq) {
     const double s = fp / (fp - fq);
-    put({p.period + s * (q.period - p.period), p.offset + s * (q.offset - p.offset)});
+    const Vertex v{p.period + s * (q.period - p.period), p.offset + s * (q.offset - p.offset)};
+    put(v, v.offset + k * v.period);
   };
   const double g0 = poly_[0].offset + k * poly_[0].period;
   double gp = g0;
@@ -53,7 +58,7 @@ bool MagTiming::clip(const Event& e) {
     const Vertex& p = poly_[i];
     const Vertex& q = poly_[i + 1 == n ? 0 : i + 1];
     const double gq = i + 1 == n ? g0 : q.offset + k * q.period;
-    if (gp <= upper && gp >= lower) put(p);
+    if (gp <= upper && gp >= lower) put(p, gp);
     const double up = gp - upper, uq = gq - upper;  // > 0: above the strip
     const double lp = lower - gp, lq = lower - gq;  // > 0: below it
     const bool cross_up = (up < 0 && uq > 0) || (up > 0 && uq < 0);
@@ -78,6 +83,8 @@ bool MagTiming::clip(const Event& e) {
   // strips short of rounding; should it, the model restarts as on an inconsistency.)
   std::copy_n(scratch_.begin(), m, poly_.begin());
   nv_ = m;
+  clip_lo_ = g_lo;
+  clip_hi_ = g_hi;
   if (m < 3 || full) return false;
   double sum = 0;
   for (std::size_t i = 0; i < m; ++i) sum += poly_[i].period;
@@ -178,7 +185,8 @@ MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
     return fallback;
   }
   last_index_ = index;
-  instant_range(index, glo, ghi);
+  glo = clip_lo_;  // instant_range(index) of the clipped polygon
+  ghi = clip_hi_;
   Estimate est;
   const double centre = 0.5 * (glo + ghi);
   est.age_s = std::clamp(t_s - centre, -config_.jitter_s, len + config_.jitter_s);

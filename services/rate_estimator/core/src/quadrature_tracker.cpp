@@ -373,7 +373,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   if (!iron_.valid()) return;
   double ux = 0, uy = 0;
   iron_.apply(s.mag_x, s.mag_y, ux, uy);
-  const double radial = std::hypot(ux, uy) - 1.0;
+  const double radial = std::sqrt(ux * ux + uy * uy) - 1.0;  // (near 1: no overflow for hypot to avoid)
   const double phase = std::atan2(-uy, ux);
   if (!running_) {
     acquire(t, phase, when.age_s, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);

@@ -79,6 +79,7 @@ class MagTiming {
   std::array<Vertex, kMaxVertices> poly_{}, scratch_{};  // the feasible polygon: nv_ vertices
   std::size_t nv_ = 0;
   double period_ = 0;             // mean period of the polygon's vertices
+  double clip_lo_ = 0, clip_hi_ = 0;  // range of the last clipped event's instant
   std::uint64_t restarts_ = 0;
   std::uint64_t generation_ = 0;
   bool have_centre_ = false;
