@@ -79,8 +79,9 @@ bool MagTiming::clip(const Event& e) {
     }
     gp = gq;
   }
-  // (A polygon of more than kMaxVertices vertices does not happen with a convex set clipped by
-  // strips short of rounding; should it, the model restarts as on an inconsistency.)
+  // (The polygon keeps few vertices, about 7 in the simulator's runs: each event's strip has a
+  // new slope and the older binding constraints fall away. Should it ever need more than
+  // kMaxVertices, the model restarts as on an inconsistency, counted in restarts().)
   std::copy_n(scratch_.begin(), m, poly_.begin());
   nv_ = m;
   clip_lo_ = g_lo;

@@ -87,8 +87,9 @@ void TimingCalibrator::on_mag(double t, double age, double mx, double my, double
 
 namespace {
 // The least-squares fit of one run, with NH harmonics and (MF) the motor's field: the size of the
-// normal equations, np = 3 + 2 NH (+ 2), fixed at compile time, so that each sample's outer product
-// is a few vector operations. at(i) gives the run's samples in time order.
+// normal equations, np = 3 + 2 NH (+ 2), fixed at compile time, and their sums accumulated 16
+// samples at a time as dot products of the regressors' rows (vector operations rather than one
+// outer product per sample). at(i) gives the run's samples in time order.
 template <int NH, bool MF, class At>
 bool fit_run(std::size_t n, const At& at, const TimingCalibrator::UnitOf& unit_of, double min_rate_spread,
              double& eps, double& var) {
@@ -169,6 +170,19 @@ bool fit_run(std::size_t n, const At& at, const TimingCalibrator::UnitOf& unit_o
   var = ldlt.solve(e2)(2) * sigma2;
   return std::isfinite(eps) && var > 0;
 }
+
+// fit_run for a number of harmonics known at run time (0..4).
+template <bool MF, class At>
+bool fit_run_with(int nh, std::size_t n, const At& at, const TimingCalibrator::UnitOf& unit_of,
+                  double min_rate_spread, double& eps, double& var) {
+  switch (nh) {
+    case 0: return fit_run<0, MF>(n, at, unit_of, min_rate_spread, eps, var);
+    case 1: return fit_run<1, MF>(n, at, unit_of, min_rate_spread, eps, var);
+    case 2: return fit_run<2, MF>(n, at, unit_of, min_rate_spread, eps, var);
+    case 3: return fit_run<3, MF>(n, at, unit_of, min_rate_spread, eps, var);
+    default: return fit_run<4, MF>(n, at, unit_of, min_rate_spread, eps, var);
+  }
+}
 }  // namespace
 
 bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t head, const UnitOf& unit_of,
@@ -183,16 +197,8 @@ bool TimingCalibrator::run_estimate(const std::vector<Sample>& run, std::size_t 
   // field (below).
   const int nh = std::clamp(config_.harmonics, 0, 4);
   const double spread = config_.min_rate_spread;
-  auto fit = [&]<bool MF>() {
-    switch (nh) {
-      case 0: return fit_run<0, MF>(n, at, unit_of, spread, eps, var);
-      case 1: return fit_run<1, MF>(n, at, unit_of, spread, eps, var);
-      case 2: return fit_run<2, MF>(n, at, unit_of, spread, eps, var);
-      case 3: return fit_run<3, MF>(n, at, unit_of, spread, eps, var);
-      default: return fit_run<4, MF>(n, at, unit_of, spread, eps, var);
-    }
-  };
-  return config_.motor_field ? fit.operator()<true>() : fit.operator()<false>();
+  return config_.motor_field ? fit_run_with<true>(nh, n, at, unit_of, spread, eps, var)
+                             : fit_run_with<false>(nh, n, at, unit_of, spread, eps, var);
 }
 
 void TimingCalibrator::refresh(const UnitOf& unit_of) {

@@ -122,7 +122,8 @@ class QuadratureTracker final : public Estimator {
 
  private:
   void predict(double dt);
-  // A measurement row: at most four non-zero entries, in increasing state order.
+  // A measurement row: at most four non-zero entries (every measurement here has 3 or 4), in
+  // increasing state order.
   struct Row {
     int n = 0;
     int index[4] = {};
