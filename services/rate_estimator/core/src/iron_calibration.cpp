@@ -11,6 +11,32 @@ namespace flydar::rate {
 IronCalibration::IronCalibration(const IronCalibrationConfig& config)
     : config_(config), lambda_(std::exp(-1.0 / std::max(config.memory_samples, 1.0))) {
   config_.coverage_bins = std::clamp(config_.coverage_bins, 4, 64);
+  for (int b = 0; b < config_.coverage_bins; ++b) {
+    const double a = kTwoPi * b / config_.coverage_bins;
+    edge_x_[static_cast<std::size_t>(b)] = std::cos(a);
+    edge_y_[static_cast<std::size_t>(b)] = std::sin(a);
+  }
+}
+
+namespace {
+// The half-turn of a direction: 0 for angles in [0, pi), 1 for [pi, 2 pi).
+inline int half_of(double x, double y) { return (y < 0 || (y == 0 && x < 0)) ? 1 : 0; }
+}  // namespace
+
+std::size_t IronCalibration::bin_of(double dx, double dy) const {
+  // The bin of angle atan2(dy, dx) in [0, 2 pi), found by bisection over the bins' first edges
+  // compared without trigonometry: first by half-turn, within one by the sign of the cross product.
+  if (dx == 0 && dy == 0) return 0;
+  const int h = half_of(dx, dy);
+  std::size_t lo = 0, hi = static_cast<std::size_t>(config_.coverage_bins);  // edge lo <= angle < edge hi
+  while (hi - lo > 1) {
+    const std::size_t mid = (lo + hi) / 2;
+    const double ex = edge_x_[mid], ey = edge_y_[mid];
+    const int he = half_of(ex, ey);
+    const bool at_or_after = he != h ? he < h : ex * dy - ey * dx >= 0;
+    (at_or_after ? lo : hi) = mid;
+  }
+  return lo;
 }
 
 void IronCalibration::reset() { *this = IronCalibration(config_); }
@@ -49,8 +75,7 @@ void IronCalibration::accumulate(double mx, double my) {
 std::size_t IronCalibration::covered_bins(double cx, double cy) const {
   std::array<bool, 64> seen{};
   for (std::size_t i = 0; i < buf_n_; ++i) {
-    const double a = wrap_2pi(std::atan2(buf_y_[i] - cy, buf_x_[i] - cx));
-    seen[static_cast<std::size_t>(std::min(static_cast<int>(a / kTwoPi * config_.coverage_bins), config_.coverage_bins - 1))] = true;
+    seen[bin_of(buf_x_[i] - cx, buf_y_[i] - cy)] = true;
   }
   return static_cast<std::size_t>(std::count(seen.begin(), seen.begin() + config_.coverage_bins, true));
 }
@@ -114,9 +139,7 @@ bool IronCalibration::first_fit() {
 void IronCalibration::update_coverage(double mx, double my) {
   // Around the current centre (or the reference before the first fit).
   const double ox = valid_ ? cx_ : ref_x_, oy = valid_ ? cy_ : ref_y_;
-  const double a = wrap_2pi_fast(std::atan2(my - oy, mx - ox));
-  const auto bin = std::min(static_cast<int>(a / kTwoPi * config_.coverage_bins), config_.coverage_bins - 1);
-  bin_seen_[static_cast<std::size_t>(bin)] = samples_;
+  bin_seen_[bin_of(mx - ox, my - oy)] = samples_;
 }
 
 bool IronCalibration::solve() {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -42,4 +43,38 @@ TEST(IronCalibration, WaitsUntilTheCircleIsCovered) {
     cal.add(0.3 * std::cos(a), -0.3 * std::sin(a));
   }
   EXPECT_FALSE(cal.valid());
+}
+
+TEST(IronCalibration, CoverageBinsAgreeWithTheAngle) {
+  // The bin search without trigonometry against floor(angle / bin width), for an even and an odd
+  // number of bins, random directions and lengths (directions within 1e-9 rad of a bin edge, where
+  // rounding may decide either way, are left out), the axes and the zero vector.
+  for (int bins : {16, 7}) {
+    flydar::rate::IronCalibrationConfig c;
+    c.coverage_bins = bins;
+    const IronCalibration cal(c);
+    const double two_pi = 2.0 * std::acos(-1.0);
+    auto expected = [&](double dx, double dy) {
+      double a = std::atan2(dy, dx);
+      if (a < 0) a += two_pi;
+      return std::min(static_cast<std::size_t>(a / two_pi * bins), static_cast<std::size_t>(bins - 1));
+    };
+    std::mt19937 rng(static_cast<unsigned>(bins));
+    std::uniform_real_distribution<double> angle(0.0, two_pi), length(1e-3, 10.0);
+    int checked = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const double a = angle(rng), r = length(rng);
+      const double f = a / two_pi * bins;
+      if (std::abs(f - std::round(f)) < 1e-9) continue;
+      const double dx = r * std::cos(a), dy = r * std::sin(a);
+      ASSERT_EQ(cal.bin_of(dx, dy), expected(dx, dy)) << "bins " << bins << " angle " << a;
+      ++checked;
+    }
+    EXPECT_GT(checked, 19000);
+    EXPECT_EQ(cal.bin_of(1.0, 0.0), 0u);
+    EXPECT_EQ(cal.bin_of(0.0, 0.0), 0u);
+    EXPECT_EQ(cal.bin_of(0.0, 1.0), expected(0.0, 1.0));
+    EXPECT_EQ(cal.bin_of(-1.0, 0.0), expected(-1.0, 0.0));
+    EXPECT_EQ(cal.bin_of(0.0, -1.0), expected(0.0, -1.0));
+  }
 }

@@ -46,6 +46,9 @@ class IronCalibration {
   double radius() const { return radius_; }
   std::uint64_t fits() const { return fits_; }
   std::uint64_t samples() const { return samples_; }
+  // The coverage bin of a direction: floor(atan2(dy, dx) in [0, 2 pi) / (2 pi) * coverage_bins),
+  // computed without trigonometry.
+  std::size_t bin_of(double dx, double dy) const;
   void reset();
 
  private:
@@ -75,6 +78,7 @@ class IronCalibration {
   std::uint64_t fits_ = 0;
   // Coverage: last sample index seen in each angular bin (around the current centre).
   std::array<std::uint64_t, 64> bin_seen_{};
+  std::array<double, 64> edge_x_{}, edge_y_{};  // first edge of each bin (unit vector)
 };
 
 }  // namespace flydar::rate
