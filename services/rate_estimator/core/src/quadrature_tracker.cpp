@@ -1,17 +1,16 @@
 #include "flydar/rate_estimator/quadrature_tracker.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "flydar/common/frames.hpp"
 #include "flydar/common/time.hpp"
+#include "angle.hpp"
 
 namespace flydar::rate {
 namespace {
-// Fast paths of the angle wraps (the arguments are almost always in range already).
-inline double wrap_pi_fast(double a) { return (a > -kPi && a <= kPi) ? a : wrap_pi(a); }
-inline double wrap_2pi_fast(double a) { return (a >= 0 && a < kTwoPi) ? a : wrap_2pi(a); }
 enum : int { kPsi = 0, kW = 1, kC = 2, kB = 3, kD = 4, kE = 5, kGc = 6, kGs = 7 };
 }
 
@@ -22,11 +21,9 @@ QuadratureTracker::QuadratureTracker(const QuadratureTrackerConfig& config)
       centripetal_(config.centripetal),
       calib_(config.timing_calibration) {
   // The timing calibrator re-computes phases of stored readings with the current iron fit.
-  phase_of_ = [this](double mx, double my, double& phase) {
+  unit_of_ = [this](double mx, double my, double& ux, double& uy) {
     if (!iron_.valid()) return false;
-    double ux = 0, uy = 0;
     iron_.apply(mx, my, ux, uy);
-    phase = std::atan2(-uy, ux);
     return true;
   };
   reset();
@@ -72,18 +69,23 @@ void QuadratureTracker::predict(double dt) {
   const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
   x_[kPsi] = wrap_2pi_fast(x_[kPsi] + f01 * x_[kW] + f02 * x_[kC]);  // kept in [0, 2 pi)
   x_[kW] = f11 * x_[kW] + f12 * x_[kC];
-  // P = F P F' + Q; F is the identity except rows psi and w.
-  for (int j = 0; j < kN; ++j) {
-    const double r0 = p_[0][j] + f01 * p_[1][j] + f02 * p_[2][j];
-    const double r1 = f11 * p_[1][j] + f12 * p_[2][j];
-    p_[0][j] = r0;
-    p_[1][j] = r1;
-  }
-  for (int i = 0; i < kN; ++i) {
-    const double c0 = p_[i][0] + f01 * p_[i][1] + f02 * p_[i][2];
-    const double c1 = f11 * p_[i][1] + f12 * p_[i][2];
-    p_[i][0] = c0;
-    p_[i][1] = c1;
+  // P = F P F' + Q; F is the identity except rows psi and w. Rows 0 and 1 of F P (vectors); of
+  // F P F' the 2x2 block of psi and w is computed from them, and columns 0 and 1 of the other rows
+  // are those rows' transposes (P is symmetric).
+  using Row8 = Eigen::Matrix<double, 1, kN>;
+  Eigen::Map<Row8> p0(p_[0]), p1(p_[1]);
+  const Eigen::Map<const Row8> p2(p_[2]);
+  const Row8 r0 = p0 + f01 * p1 + f02 * p2;
+  const Row8 r1 = f11 * p1 + f12 * p2;
+  p0 = r0;
+  p1 = r1;
+  p_[0][0] = r0[0] + f01 * r0[1] + f02 * r0[2];
+  p_[0][1] = f11 * r0[1] + f12 * r0[2];
+  p_[1][0] = r1[0] + f01 * r1[1] + f02 * r1[2];
+  p_[1][1] = f11 * r1[1] + f12 * r1[2];
+  for (int i = 2; i < kN; ++i) {
+    p_[i][0] = r0[i];
+    p_[i][1] = r1[i];
   }
   // The target walks (a Wiener process of intensity sigma^2); through the first-order response
   // it reaches w and psi as its first and second integrals / tau (dt << tau).
@@ -106,36 +108,34 @@ void QuadratureTracker::predict(double dt) {
   p_[kGs][kGs] += config_.tilt_walk * config_.tilt_walk * dt;
 }
 
-double QuadratureTracker::update(double innovation, const double h[kN], double r, int frozen) {
-  // h is sparse (2 to 5 entries): P h' over its non-zero entries only.
-  int nz[kN];
-  int n = 0;
-  for (int j = 0; j < kN; ++j)
-    if (h[j] != 0.0) nz[n++] = j;
-  double ph[kN];
+double QuadratureTracker::update(double innovation, const Row& h, double r, double* variance) {
+  // Fixed-size views of the state and its covariance (the arrays stay plain members).
+  using Vec = Eigen::Matrix<double, kN, 1>;
+  Eigen::Map<Eigen::Matrix<double, kN, kN, Eigen::RowMajor>> p(&p_[0][0]);
+  // v = P h'. P is symmetric, so v is the sum of the rows h selects.
+  Vec v = Vec::Zero();
   double s = r;
-  for (int i = 0; i < kN; ++i) {
-    double v = 0;
-    for (int k = 0; k < n; ++k) v += p_[i][nz[k]] * h[nz[k]];
-    ph[i] = v;
-  }
-  for (int k = 0; k < n; ++k) s += h[nz[k]] * ph[nz[k]];
+  for (int k = 0; k < h.n; ++k) v.noalias() += h.value[k] * p.row(h.index[k]).transpose();
+  for (int k = 0; k < h.n; ++k) s += h.value[k] * v[h.index[k]];
+  if (variance) *variance = s;
   if (!(s > 0) || !std::isfinite(innovation)) {
     count_event("numerical");
     return 1e12;
   }
   const double nis = innovation * innovation / s;
   if (nis > config_.gate_sigma * config_.gate_sigma) return nis;
-  // Gain; the timing offset d is corrected only while correct_timing_ (estimate_timing, the rate
-  // not changing violently); otherwise it is a "consider" parameter (its uncertainty is in s, it
-  // is not corrected, its cross-covariances are: P' = P - K v' - v K' + K s K', v = P h');
-  // `frozen` may name one more.
-  double k[kN];
-  for (int i = 0; i < kN; ++i) k[i] = (i == frozen || (i == kD && !correct_timing_)) ? 0.0 : ph[i] / s;
-  for (int i = 0; i < kN; ++i) x_[i] += k[i] * innovation;
-  for (int i = 0; i < kN; ++i) {
-    for (int j = i; j < kN; ++j) p_[i][j] = p_[j][i] = p_[i][j] - k[i] * ph[j] - ph[i] * k[j] + k[i] * k[j] * s;
-  }
+  // Gain k = v / s; the timing offset d is corrected only while correct_timing_ (estimate_timing,
+  // the rate not changing violently); otherwise it is a "consider" parameter: k_d = 0, its
+  // uncertainty is in s, its cross-covariances are updated. With P' = P - k v' - v k' + k s k'
+  // that is P' = P - v v' / s everywhere except P_dd, which keeps its value.
+  const bool consider = !correct_timing_;
+  const double d = x_[kD];
+  Eigen::Map<Vec>(x_) += v * (innovation / s);
+  if (consider) x_[kD] = d;
+  const double p_dd = p_[kD][kD];
+  const Vec a = v / std::sqrt(s);  // P -= a a': a_i a_j = a_j a_i, P stays exactly symmetric
+  p.noalias() -= a * a.transpose();
+  if (consider) p_[kD][kD] = p_dd;
   return nis;
 }
 
@@ -205,10 +205,7 @@ void QuadratureTracker::update_gyro(double t, double interval) {
   // PX4 reports the gyro averaged over the IMU interval: the rate at the centre of the window,
   // w(t - a) = w - a (c - w) / tau (a = gyro_lag()).
   const double k = gyro_lag(interval) / config_.rate_time_constant_s;
-  double h[kN] = {};
-  h[kW] = 1 + k;
-  h[kC] = -k;
-  h[kB] = -1;
+  const Row h = Row()(kW, 1 + k)(kC, -k)(kB, -1);
   const double r = config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
   const double innovation = gyro_ - ((1 + k) * x_[kW] - k * x_[kC] - x_[kB]);
   double nis = update(innovation, h, r);
@@ -232,30 +229,26 @@ void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
   const double r = centripetal_.radius_m();
   const double w = x_[kW];
   const double cp = std::cos(x_[kPsi]), sp = std::sin(x_[kPsi]);
-  double h[kN] = {};
   // (Not differentiated in psi: the gravity terms are unknown, they must not steer the heading.)
-  h[kW] = 2.0 * r * w;
-  h[kE] = 1.0;
-  h[kGc] = cp;
-  h[kGs] = sp;
+  const double h_w = 2.0 * r * w;
+  const Row h = Row()(kW, h_w)(kE, 1.0)(kGc, cp)(kGs, sp);
   const double innovation = z - (r * w * w + x_[kE] + x_[kGc] * cp + x_[kGs] * sp);
-  double hph = 0;
-  for (int i = 0; i < kN; ++i)
-    for (int j = 0; j < kN; ++j) hph += h[i] * p_[i][j] * h[j];
   const double noise = accel_noise_m_s2();
-  double nis = update(innovation, h, noise * noise);
+  double var = 0;  // innovation variance h P h' + r
+  double nis = update(innovation, h, noise * noise, &var);
+  const double hph = var - noise * noise;
   if (nis > config_.gate_sigma * config_.gate_sigma) {
     // Either an outlier (a knock) or the rate jumped. Two surprises in a row with the same sign:
     // a jump; widen the rate and its target by the implied change and take the reading.
     const int sign = innovation > 0 ? 1 : -1;
     accel_surprises_ = (accel_surprise_sign_ == sign) ? accel_surprises_ + 1 : 1;
     accel_surprise_sign_ = sign;
-    if (accel_surprises_ < 2 || std::abs(h[kW]) < 1e-6) {
+    if (accel_surprises_ < 2 || std::abs(h_w) < 1e-6) {
       count_event("accel_gated");
       return;
     }
     count_event("accel_jump");
-    const double dw = innovation / h[kW];
+    const double dw = innovation / h_w;
     const double add = dw * dw;
     p_[kW][kW] += add;
     p_[kC][kC] += add;
@@ -280,7 +273,7 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   // As the iron calibration matures (fits 16, 32, 64, ..., then every 1024), earlier runs are
   // re-evaluated with it.
   if (iron_.fits() >= next_refresh_fits_) {
-    calib_.refresh(phase_of_);
+    calib_.refresh(unit_of_);
     next_refresh_fits_ = next_refresh_fits_ < 1024 ? 2 * next_refresh_fits_ : next_refresh_fits_ + 1024;
   }
   const double prior = (when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0) +
@@ -306,11 +299,7 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   const double w = x_[kW];
   // psi(t - lag) = psi - w lag + (dw/dt) lag^2 / 2, dw/dt = (c - w) / tau.
   const double k = 0.5 * lag * lag / config_.rate_time_constant_s;
-  double h[kN] = {};
-  h[kPsi] = 1;
-  h[kW] = -lag - k;
-  h[kC] = k;
-  h[kD] = -w;
+  const Row h = Row()(kPsi, 1.0)(kW, -lag - k)(kC, k)(kD, -w);
   const double predicted = x_[kPsi] - lag * w + k * (x_[kC] - w);
   const double innovation = wrap_pi_fast(phase - predicted);
   const double noise = phase_noise_rad();
@@ -366,7 +355,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   // The timing calibrator runs on its own whenever the gyro is trusted, from the first sample:
   // a spin-up is its best input (the rate changes most), and it comes before the filter locks.
   // It keeps the raw readings, so the iron fit need not exist yet.
-  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh, phase_of_);
+  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh, unit_of_);
   if (running_ && usable && s.gyro_fresh) update_gyro(t, std::min(interval, 0.1));
   if (running_ && config_.use_centripetal && s.accel_fresh && centripetal_.valid()) {
     const double lim = 0.98 * config_.accel_range_m_s2;
@@ -376,7 +365,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   if (!s.mag_fresh) return;
   if (usable && s.gyro_fresh) {
     calib_.on_mag(t, when.age_s + gyro_lead(), s.mag_x, s.mag_y, gyro_ + (have_bias_ ? x_[kB] : 0.0), when.range_s,
-                  when.shift_s, phase_of_);
+                  when.shift_s, unit_of_);
   }
   if (running_ && t - last_mag_t_ > config_.gap_s) lose("mag_gap");
   last_mag_t_ = t;
@@ -384,7 +373,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   if (!iron_.valid()) return;
   double ux = 0, uy = 0;
   iron_.apply(s.mag_x, s.mag_y, ux, uy);
-  const double radial = std::hypot(ux, uy) - 1.0;
+  const double radial = std::sqrt(ux * ux + uy * uy) - 1.0;  // (near 1: no overflow for hypot to avoid)
   const double phase = std::atan2(-uy, ux);
   if (!running_) {
     acquire(t, phase, when.age_s, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);

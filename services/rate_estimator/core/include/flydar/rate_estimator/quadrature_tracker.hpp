@@ -122,9 +122,23 @@ class QuadratureTracker final : public Estimator {
 
  private:
   void predict(double dt);
-  // Scalar update: innovation z - h(x), measurement row h, variance r; the timing offset (and
-  // state `frozen`, if >= 0) is not corrected. Returns the NIS; beyond the gate nothing changes.
-  double update(double innovation, const double h[kN], double r, int frozen = -1);
+  // A measurement row: at most four non-zero entries (every measurement here has 3 or 4), in
+  // increasing state order.
+  struct Row {
+    int n = 0;
+    int index[4] = {};
+    double value[4] = {};
+    Row& operator()(int i, double v) {
+      index[n] = i;
+      value[n] = v;
+      ++n;
+      return *this;
+    }
+  };
+  // Scalar update: innovation z - h(x), measurement row h, variance r; the timing offset is not
+  // corrected unless correct_timing_. Returns the NIS (and, if asked, the innovation variance
+  // h P h' + r before the update); beyond the gate nothing changes.
+  double update(double innovation, const Row& h, double r, double* variance = nullptr);
   void acquire(double t, double phase, double age, double age_var);
   void lose(const char* why);
   bool gyro_usable(const ImuInput& s);
@@ -141,7 +155,7 @@ class QuadratureTracker final : public Estimator {
   MagTiming timing_;
   CentripetalModel centripetal_;
   TimingCalibrator calib_;
-  TimingCalibrator::PhaseOf phase_of_;
+  TimingCalibrator::UnitOf unit_of_;
   std::uint64_t next_refresh_fits_ = 16;
   NorthCrossings north_;
 
