@@ -115,6 +115,12 @@ int main(int argc, char** argv) {
   app.add_option("--transport-ms", transport_ms, "simulator: autopilot -> gateway latency, stays in the stamps")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  double jitter_ms = 0.0;
+  app.add_option("--transport-jitter-ms", jitter_ms,
+                 "simulator: mean exponential queueing delay added to each arrival on top of --transport-ms "
+                 "(the gateway's clock mapping then has to find the least-delayed arrivals, as live)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   double link_ms = 0.0;
   app.add_option("--link-latency-ms", link_ms,
                  "the gateway's configured link latency (clock.min_latency_s), subtracted from arrivals")
@@ -140,8 +146,10 @@ int main(int argc, char** argv) {
     return v.empty() ? std::nan("") : v[v.size() / 2];
   };
 
-  std::printf("## Accuracy (%s, %d seed%s; medians over seeds; transport %.1f ms)\n\n",
+  std::printf("## Accuracy (%s, %d seed%s; medians over seeds; transport %.1f ms",
               synthetic ? "synthetic look-alikes" : "simulator", seeds, seeds > 1 ? "s" : "", transport_ms);
+  if (jitter_ms > 0) std::printf(" + exponential jitter, mean %.2f ms", jitter_ms);
+  std::printf(")\n\n");
   if (link_ms > 0) std::printf("(gateway configured with a %.2f ms link latency)\n\n", link_ms);
   std::printf("| scenario | method | RMS rate error (Hz) | max (Hz) | steady RMS (Hz) | steady std (Hz) | CRB 1 s (Hz) |"
               " std / CRB | settling to 1%% (s) | heading RMS (deg) | heading mean (deg) | tracking |\n");
@@ -155,6 +163,7 @@ int main(int argc, char** argv) {
       so.seed = static_cast<std::uint64_t>(seed);
       so.synthetic = synthetic;
       so.transport_s = transport_ms * 1e-3;
+      so.transport_jitter_s = jitter_ms * 1e-3;
       so.link_latency_s = link_ms * 1e-3;
       so.no_tilt = without("tilt");
       so.no_motor_field = without("motor-field");
@@ -213,6 +222,7 @@ int main(int argc, char** argv) {
       so.noise_scale = k;
       so.synthetic = synthetic;
       so.transport_s = transport_ms * 1e-3;
+      so.transport_jitter_s = jitter_ms * 1e-3;
       so.link_latency_s = link_ms * 1e-3;
       const auto s = bench::make_scenario("rig", so);
       const auto mp = eval::compute_metrics(run(Variant::Paper, s, false).series, s.truth, scored(s));

@@ -1,6 +1,8 @@
 #include "scenarios.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 #include "flydar/common/frames.hpp"
@@ -106,10 +108,17 @@ Scenario simulated(const std::string& name, const ScenarioOptions& o) {
   Scenario s;
   s.name = name;
   s.source = "simulator";
+  std::mt19937_64 rng(o.seed * 0x9E3779B97F4A7C15ull + 17);
+  std::exponential_distribution<double> queueing(o.transport_jitter_s > 0 ? 1.0 / o.transport_jitter_s : 1.0);
+  std::int64_t last_arrival = 0;
   for (const auto& m : rec.imu) {
+    // A FIFO link: a message never overtakes the one before it.
+    const std::int64_t arrival = std::max(
+        last_arrival, m.t_ns + s_to_ns(o.transport_s + (o.transport_jitter_s > 0 ? queueing(rng) : 0.0)));
+    last_arrival = arrival;
     const auto bytes = framer.frame(sim::mavlink::kHighresImu, sim::mavlink::pack_highres_imu(m));
     parser.feed(bytes, [&](const mavlink::Frame& f) {
-      auto r = builder.add(f, m.t_ns + s_to_ns(o.transport_s));
+      auto r = builder.add(f, arrival);
       if (r.sample) s.samples.push_back(io::to_input(*r.sample));
     });
   }

@@ -17,6 +17,8 @@ struct ScenarioOptions {
   bool synthetic = false;   // force the synthetic look-alike even with the simulator
   double transport_s = 1e-3;  // simulator: autopilot -> gateway latency (the clock mapper cannot see it)
   double link_latency_s = 0;  // the gateway's configured link latency (clock.min_latency_s)
+  double transport_jitter_s = 0;  // simulator: mean of an exponential queueing delay added to each
+                                  // arrival (seeded): the clock mapper's lower envelope then matters
   // Simulator disturbances left out (diagnosis of the CRB ratio): the spin axis' tilt wobble, the
   // motor current's magnetic field, the throttle noise on the rate command.
   bool no_tilt = false, no_motor_field = false, no_rate_noise = false;

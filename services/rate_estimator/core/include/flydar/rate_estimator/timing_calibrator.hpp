@@ -44,7 +44,9 @@ struct TimingCalibratorConfig {
                                 // samples, then at twice as many each time (the cost per sample
                                 // stays bounded), once the run is full every max_run_samples
   int max_kept_runs = 8;        // closed runs kept for re-evaluation
-  double max_model_shift_s = 1e-4;  // the sample-instant model moved its instants this far: run restarts
+  double max_model_shift_s = 3e-4;  // the sample-instant model moved its instants this far: run restarts
+                                    // (1e-4 restarted the spin-up run over and over with a few us of
+                                    // stamp noise: no calibration at all, 2-4 deg of heading)
 };
 
 class TimingCalibrator {
