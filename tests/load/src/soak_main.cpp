@@ -25,9 +25,11 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "flydar/common/cli.hpp"
@@ -50,6 +52,7 @@ struct Options {
   bool quiet = false;
   bool deployed_load = false;
   bool compare = false;
+  bool data_sharing = true;
 };
 
 const char* const kTopics[] = {"flydar/imu", "flydar/rate", "flydar/laser", "flydar/scan"};
@@ -92,7 +95,20 @@ std::unique_ptr<Run> start_run(const std::string& name, int domain, const Option
   r->options.restart = "never";  // a crash must show, not be papered over
   r->options.service_args = std::move(service_args);
   r->options.env = std::move(env);
-  r->monitor = std::make_unique<fault::TopicMonitor>(domain, !o.deployed_load);
+  {
+    // The monitor is a same-host consumer like any other: it joins the set's data-sharing choice
+    // (read from the environment when its participant is created).
+    const auto it = r->options.env.find("FLYDAR_DDS_DATA_SHARING");
+    const char* before = std::getenv("FLYDAR_DDS_DATA_SHARING");
+    const std::optional<std::string> saved = before ? std::optional<std::string>(before) : std::nullopt;
+    if (it != r->options.env.end()) ::setenv("FLYDAR_DDS_DATA_SHARING", it->second.c_str(), 1);
+    r->monitor = std::make_unique<fault::TopicMonitor>(domain, !o.deployed_load);
+    if (saved) {
+      ::setenv("FLYDAR_DDS_DATA_SHARING", saved->c_str(), 1);
+    } else {
+      ::unsetenv("FLYDAR_DDS_DATA_SHARING");
+    }
+  }
   r->set = std::make_unique<fault::LiveSet>(r->options);
   std::fprintf(stderr, "soak: %s set in %s (DDS domain %d)\n", name.c_str(), r->options.dir.c_str(), domain);
   return r;
@@ -197,11 +213,12 @@ void print_comparison(Run& ref, Run& cur) {
 
 int run(const Options& o) {
   std::vector<std::unique_ptr<Run>> runs;
-  runs.push_back(start_run("current", flydar::testing::unique_domain(), o, {}, {}));
+  runs.push_back(start_run("current", flydar::testing::unique_domain(), o, {},
+                           {{"FLYDAR_DDS_DATA_SHARING", o.data_sharing ? "1" : "0"}}));
   if (o.compare) {
     runs.push_back(start_run("reference", claim_extra_domain(), o,
                              {{"imu-gateway", {"--read-period-ms", "0"}}, {"laser-gateway", {"--read-pause-ms", "1"}}},
-                             {{"FLYDAR_DDS_PIGGYBACK_HEARTBEATS", "1"}}));
+                             {{"FLYDAR_DDS_PIGGYBACK_HEARTBEATS", "1"}, {"FLYDAR_DDS_DATA_SHARING", "0"}}));
   }
   for (auto& r : runs) {
     if (!wait_running(*r, o)) return 1;
@@ -257,6 +274,9 @@ int main(int argc, char** argv) {
                "(sequence gaps then checked on flydar/scan only)");
   app.add_flag("--compare", o.compare,
                "also run a reference set with the earlier read settings alongside, and print CPU side by side");
+  app.add_option("--data-sharing", o.data_sharing,
+                 "current set: Fast DDS data-sharing between the onboard processes (FLYDAR_DDS_DATA_SHARING)")
+      ->capture_default_str();
   if (auto rc = flydar::cli::parse(app, argc, argv)) return *rc;
   return flydar::cli::guarded_main("bench-soak", [&] { return flydar::load::run(o); });
 }
