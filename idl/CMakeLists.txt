@@ -1,6 +1,6 @@
 # The message contract. fastddsgen generates the C++ types and their CDR serialisation at build
 # time; a CMake script also embeds one self-contained IDL text per type (MCAP schemas).
-set(FLYDAR_IDL_NAMES Common Imu Rate Laser Scan Slam Health Truth CACHE INTERNAL "IDL files of the contract")
+set(FLYDAR_IDL_NAMES Common Imu ImuBatch Rate Laser Scan Slam Health Truth CACHE INTERNAL "IDL files of the contract")
 set(FLYDAR_IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "IDL source folder")
 set(gen ${CMAKE_CURRENT_BINARY_DIR}/gen/flydar/msg)
 

@@ -3,7 +3,8 @@
 if(NOT FLYDAR_BUILD_BENCH)
   return()
 endif()
-flydar_add_bench(soak SOURCES src/soak_main.cpp src/proc_stats.cpp DEPS flydar_fault_live CLI11::CLI11)
+flydar_add_bench(soak SOURCES src/soak_main.cpp src/proc_stats.cpp src/batch_monitor.cpp
+  DEPS flydar_fault_live flydar_dds flydar_msgs CLI11::CLI11)
 foreach(e flydar-launch flydar-sim flydar-imu-gateway flydar-laser-gateway flydar-rate-estimator flydar-scan-assembler)
   if(TARGET ${e})
     add_dependencies(bench-soak ${e})

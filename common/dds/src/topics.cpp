@@ -11,6 +11,7 @@ QosFamily family_of(std::string_view topic) {
 int stream_depth(std::string_view topic) {
   // About a second of data at the nominal rate, bounded.
   if (topic == kImu || topic == kTruthRate || topic == kTruthPose) return 1000;   // up to 1 kHz
+  if (topic == kImuBatch) return 250;                                             // ~200 reads/s
   if (topic == kRate) return 1000;                                                // up to 1 kHz ticks
   if (topic == kLaser || topic == kTruthLaser) return 200;                        // 16 kS/s in ~100-sample batches
   if (topic == kScan || topic == kPose) return 32;                                // ~6-11 Hz

@@ -14,16 +14,18 @@ TEST(ImuGatewayConfig, ShippedFilesLoad) {
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".yaml") continue;
     ConfigMap map = ConfigMap::load_file(e.path().string());
-    std::string device, replay;
+    std::string device, replay, publish;
     std::uint32_t baud = 0;
     double read_period_ms = 0.0;
     SampleBuilderConfig c;
     EXPECT_NO_THROW({
       map.get("device", device).get("baud", baud).get("replay", replay).get("read_period_ms", read_period_ms, 0.0, 50.0);
+      map.get("publish", publish);
       ConfigMap g = map.section("gateway");
       load(g, c);
       map.finish();
     }) << e.path();
+    EXPECT_TRUE(publish.empty() || publish == "samples" || publish == "batches" || publish == "both") << e.path();
     ++n;
   }
   EXPECT_GE(n, 1);

@@ -8,19 +8,24 @@
 // Live streams are read in batches: every --read-period-ms (default 5) the gateway takes all queued
 // datagrams or bytes at once (UDP: each with its kernel receive time), one wake-up per period.
 //
-// Publishes ImuSample on flydar/imu; health (frames in, samples out, rejections by reason, link
+// Publishes ImuSample on flydar/imu (--publish samples, the default), or one ImuBatch per read on
+// flydar/imu_batch (--publish batches: one DDS sample per read instead of one per measurement, what
+// the onboard set uses), or both; health (frames in, samples out, rejections by reason, link
 // sequence gaps as drops, latency) on flydar/health.
 #include <chrono>
 #include <fstream>
+#include <optional>
 #include <thread>
 
 #include <spdlog/spdlog.h>
 
+#include "batcher.hpp"
 #include "convert.hpp"
 #include "flydar/common/cli.hpp"
 #include "flydar/common/config.hpp"
 #include "flydar/common/shutdown.hpp"
 #include "flydar/common/time.hpp"
+#include "flydar/dds/convert.hpp"
 #include "flydar/dds/node.hpp"
 #include "flydar/dds/topics.hpp"
 #include "flydar/dds/writer.hpp"
@@ -40,13 +45,20 @@ struct Options {
   std::uint32_t baud = 921600;
   std::string replay = "realtime";
   double read_period_ms = 5.0;  // live streams: one read batch per period (the estimator's 200 Hz tick)
+  std::string publish = "samples";  // samples (flydar/imu) | batches (flydar/imu_batch) | both
 };
 
-// Parser + sample builder + writer, with the health bookkeeping.
+// Parser + sample builder + writer(s), with the health bookkeeping. With batches, the samples of
+// one read (every chunk fed until end_read(): one device read, or one recording chunk) leave as one
+// ImuBatch (or several if long).
 class Pipeline {
  public:
-  Pipeline(dds::Node& node, const SampleBuilderConfig& config, const dds::EndpointOptions& writer_options)
-      : node_(node), builder_(config), writer_(node.participant(), topics::kImu, writer_options) {}
+  Pipeline(dds::Node& node, const SampleBuilderConfig& config, const dds::EndpointOptions& writer_options,
+           const std::string& publish)
+      : node_(node), builder_(config), batcher_([this](const msg::ImuBatch& b) { write_batch(b); }) {
+    if (publish != "batches") writer_.emplace(node.participant(), topics::kImu, writer_options);
+    if (publish != "samples") batch_writer_.emplace(node.participant(), topics::kImuBatch, writer_options);
+  }
 
   // Bytes that arrived at `arrival_ns` (nullopt: a recording without arrival times).
   // `before_publish` may hold a sample back (replay pacing).
@@ -58,9 +70,12 @@ class Pipeline {
       if (r.rejected) node_.health().reject(r.rejected);
       if (!r.sample) return;
       before_publish(*r.sample);
-      if (writer_.write(to_msg(*r.sample))) {
-        node_.health().out();
-        node_.health().latency_s(ns_to_s(host_now_ns() - r.sample->stamp_ns));
+      const msg::ImuSample m = to_msg(*r.sample);
+      if (batch_writer_) {
+        batcher_.add(m);  // counted when its batch is written
+        if (writer_ && !writer_->write(m)) node_.health().drop("writer_refused");
+      } else if (writer_->write(m)) {
+        count_out(1, m);
       } else {
         node_.health().drop("writer_refused");
       }
@@ -69,10 +84,18 @@ class Pipeline {
   void feed(std::span<const std::uint8_t> bytes, std::optional<std::int64_t> arrival_ns) {
     feed(bytes, arrival_ns, [](const ImuSample&) {});
   }
-  std::uint64_t published() const { return writer_.written(); }
+  std::uint64_t published() const { return writer_ ? writer_->written() : published_in_batches_; }
   const mavlink::Parser& parser() const { return parser_; }
 
-  // Parser counters that grew since the last call -> health (once per batch or chunk).
+  // After each read (live) or record/chunk (file): the batch leaves, parser counters -> health.
+  void end_read() {
+    flush_batch();
+    sync_parser_counters();
+  }
+  void flush_batch() { batcher_.flush(); }
+
+ private:
+  // Parser counters that grew since the last call -> health.
   void sync_parser_counters() {
     const auto& s = parser_.stats();
     const std::pair<const char*, std::uint64_t> now[] = {
@@ -87,12 +110,28 @@ class Pipeline {
     last_gap = s.sequence_gaps;
   }
 
- private:
+
+  void write_batch(const msg::ImuBatch& b) {
+    const auto n = b.samples().size();
+    if (batch_writer_->write(b)) {
+      published_in_batches_ += n;
+      count_out(n, b.samples().back());
+    } else {
+      node_.health().drop("writer_refused", n);
+    }
+  }
+  void count_out(std::uint64_t n, const msg::ImuSample& newest) {
+    node_.health().out(n);
+    node_.health().latency_s(ns_to_s(host_now_ns() - dds::from_msg_time(newest.stamp())));
+  }
 
   dds::Node& node_;
   mavlink::Parser parser_;
   SampleBuilder builder_;
-  dds::Writer<msg::ImuSample> writer_;
+  std::optional<dds::Writer<msg::ImuSample>> writer_;
+  std::optional<dds::Writer<msg::ImuBatch>> batch_writer_;
+  Batcher batcher_;
+  std::uint64_t published_in_batches_ = 0;
   std::map<std::string, std::uint64_t> last_;
 };
 
@@ -113,7 +152,7 @@ int run_stream(const io::DeviceUrl& url, double read_period_ms, Pipeline& pipeli
     const auto r = source->read_batch(buf, 100, chunks);
     const auto woke = std::chrono::steady_clock::now();
     for (const Chunk& c : chunks) pipeline.feed(std::span<const std::uint8_t>(buf.data() + c.offset, c.size), c.arrival_ns);
-    pipeline.sync_parser_counters();
+    pipeline.end_read();
     if (r.status == io::IoStatus::Error) spdlog::warn("{}: {}", source->describe(), r.message);
     const std::int64_t now = host_now_ns();
     if (now - last_poll > 100 * kNsPerMs) {
@@ -157,7 +196,7 @@ int run_file(const std::string& path, bool realtime, Pipeline& pipeline) {
       const std::int64_t stamp = static_cast<std::int64_t>(rec->utc_us) * kNsPerUs;
       if (realtime) wait_until(stamp);
       pipeline.feed(rec->frame, realtime ? host_now_ns() : stamp);
-      pipeline.sync_parser_counters();
+      pipeline.end_read();
     }
     if (reader.bytes_skipped()) spdlog::warn("{}: {} bytes between records skipped", path, reader.bytes_skipped());
   } else {
@@ -170,10 +209,11 @@ int run_file(const std::string& path, bool realtime, Pipeline& pipeline) {
         pipeline.feed(bytes, std::nullopt);
       } else {
         pipeline.feed(bytes, std::nullopt, [&](const ImuSample& s) {
+          pipeline.flush_batch();  // what was due leaves before the wait
           wait_until(static_cast<std::int64_t>(s.device_time_us) * kNsPerUs);
         });
       }
-      pipeline.sync_parser_counters();
+      pipeline.end_read();
     }
   }
   const auto& st = pipeline.parser().stats();
@@ -188,7 +228,7 @@ int run(int argc, char** argv) {
   if (const auto path = cli::find_config_path(argc, argv)) {
     ConfigMap map = ConfigMap::load_file(*path);
     map.get("device", o.device).get("baud", o.baud, 50u, 20'000'000u);
-    map.get("replay", o.replay).get("read_period_ms", o.read_period_ms, 0.0, 50.0);
+    map.get("replay", o.replay).get("read_period_ms", o.read_period_ms, 0.0, 50.0).get("publish", o.publish);
     ConfigMap g = map.section("gateway");
     load(g, o.gateway);
     map.finish();
@@ -204,9 +244,14 @@ int run(int argc, char** argv) {
                  "live streams: read what arrived once per period, ms (0: on every arrival; adds up to this latency)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 50.0));
+  app.add_option("--publish", o.publish,
+                 "samples: flydar/imu, one DDS sample per measurement; batches: flydar/imu_batch, one per read; both")
+      ->capture_default_str();
   double range_dps = o.gateway.gyro_range_rad_s * 180.0 / 3.141592653589793;
   app.add_option("--gyro-range-dps", range_dps, "gyro full-scale range, deg/s")->capture_default_str();
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
+  if (o.publish != "samples" && o.publish != "batches" && o.publish != "both")
+    throw cli::UsageError("--publish / publish: '" + o.publish + "' is not samples, batches or both");
   o.gateway.gyro_range_rad_s = range_dps * 3.141592653589793 / 180.0;
   if (o.device.empty()) throw cli::UsageError("--device is required (or device: in the config)");
   std::string error;
@@ -216,7 +261,7 @@ int run(int argc, char** argv) {
   dds::Node node("imu-gateway", o.common);
   // Synchronous publishing: asynchronous (a burst in one datagram) was measured no cheaper for the
   // set (bench-soak --compare: the gateway's extra thread hand-off ate the reader's saving).
-  Pipeline pipeline(node, o.gateway, dds::EndpointOptions{});
+  Pipeline pipeline(node, o.gateway, dds::EndpointOptions{}, o.publish);
   if (url->kind == io::DeviceUrl::Kind::File) return run_file(url->path, o.replay == "realtime", pipeline);
   return run_stream(*url, o.read_period_ms, pipeline);
 }

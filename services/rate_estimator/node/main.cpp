@@ -1,7 +1,8 @@
 // flydar-rate-estimator: spin rate and heading from the saturated gyro and the magnetometer.
 //
-//   live:     subscribes flydar/imu (ImuSample), publishes flydar/rate (RateEstimate) every tick,
-//             health on flydar/health
+//   live:     subscribes flydar/imu (ImuSample) and flydar/imu_batch (ImuBatch: the gateway's
+//             --publish batches), each gateway sample fed once (imu_merge.hpp); publishes
+//             flydar/rate (RateEstimate) every tick, health on flydar/health
 //   offline:  flydar-rate-estimator --input FILE --output est.csv [--method paper|own]
 //             FILE: a MAVLink stream (.tlog or raw bytes) or an IMU CSV; at full speed
 //
@@ -12,6 +13,7 @@
 #include <mutex>
 
 #include "convert.hpp"
+#include "imu_merge.hpp"
 #include "flydar/common/cli.hpp"
 #include "flydar/common/config.hpp"
 #include "flydar/common/log.hpp"
@@ -118,16 +120,30 @@ int run_live(const Options& o) {
     node.health().out();
     node.health().latency_s(ns_to_s(host_now_ns() - r.t_ns));
   };
-  dds::Reader<msg::ImuSample> reader(node.participant(), topics::kImu,
-                                     [&](const msg::ImuSample& m, const eprosima::fastdds::dds::SampleInfo&) {
-                                       std::lock_guard lock(mutex);
-                                       node.health().in();
-                                       driver.add(from_msg(m), publish);
-                                       rejected.sync(estimator->rejections(), node.health(), true);
-                                       last_sample_host_ns = host_now_ns();
-                                     });
-  spdlog::info("method {}, tick {} Hz: {} -> {}", to_string(o.estimator.method), o.estimator.tick_hz, topics::kImu,
-               topics::kRate);
+  ImuMerge merge;
+  auto on_sample = [&](const msg::ImuSample& m) {  // under `mutex`
+    if (!merge.accept(m)) return;
+    node.health().in();
+    driver.add(from_msg(m), publish);
+  };
+  auto after_input = [&] {
+    rejected.sync(estimator->rejections(), node.health(), true);
+    last_sample_host_ns = host_now_ns();
+  };
+  using Info = eprosima::fastdds::dds::SampleInfo;
+  dds::Reader<msg::ImuSample> reader(node.participant(), topics::kImu, [&](const msg::ImuSample& m, const Info&) {
+    std::lock_guard lock(mutex);
+    on_sample(m);
+    after_input();
+  });
+  dds::Reader<msg::ImuBatch> batch_reader(node.participant(), topics::kImuBatch,
+                                          [&](const msg::ImuBatch& b, const Info&) {
+                                            std::lock_guard lock(mutex);
+                                            for (const auto& m : b.samples()) on_sample(m);
+                                            after_input();
+                                          });
+  spdlog::info("method {}, tick {} Hz: {} + {} -> {}", to_string(o.estimator.method), o.estimator.tick_hz,
+               topics::kImu, topics::kImuBatch, topics::kRate);
   // Without input the ticks (and the "lost" state) keep coming, a little behind real time.
   const std::int64_t lag_ns = 200 * kNsPerMs;
   while (!shutdown::wait_for(50ms)) {
@@ -135,7 +151,7 @@ int run_live(const Options& o) {
     const std::int64_t now = host_now_ns();
     if (last_sample_host_ns != 0 && now - last_sample_host_ns > lag_ns) driver.advance_to(now - lag_ns, publish);
   }
-  spdlog::info("{} ticks published", driver.ticks());
+  spdlog::info("{} ticks published ({} IMU samples received twice, fed once)", driver.ticks(), merge.duplicates());
   return cli::kExitOk;
 }
 

@@ -36,6 +36,7 @@
 #include "flydar/common/progress.hpp"
 #include "flydar/common/time.hpp"
 #include "flydar/fault/live_set.hpp"
+#include "batch_monitor.hpp"
 #include "proc_stats.hpp"
 
 namespace flydar::load {
@@ -52,10 +53,9 @@ struct Options {
   bool quiet = false;
   bool deployed_load = false;
   bool compare = false;
-  bool data_sharing = true;
+  bool data_sharing = false;
+  std::string imu_publish = "batches";
 };
-
-const char* const kTopics[] = {"flydar/imu", "flydar/rate", "flydar/laser", "flydar/scan"};
 
 // A second domain for the reference set, outside the tests' 100..219, held with an flock.
 int claim_extra_domain() {
@@ -74,6 +74,8 @@ struct Run {
   std::string name;
   fault::SetOptions options;
   std::unique_ptr<fault::TopicMonitor> monitor;
+  std::unique_ptr<BatchMonitor> batches;  // when the gateway publishes flydar/imu_batch
+  std::vector<std::string> topics;        // the streams this set publishes
   std::unique_ptr<fault::LiveSet> set;
   std::map<std::string, pid_t> pids;
   std::map<std::string, ProcSample> first, last;
@@ -83,11 +85,15 @@ struct Run {
   double cpu_total = 0.0;
 };
 
-std::unique_ptr<Run> start_run(const std::string& name, int domain, const Options& o,
+std::unique_ptr<Run> start_run(const std::string& name, int domain, const Options& o, const std::string& imu_publish,
                                std::map<std::string, std::vector<std::string>> service_args,
                                std::map<std::string, std::string> env) {
   auto r = std::make_unique<Run>();
   r->name = name;
+  service_args["imu-gateway"].insert(service_args["imu-gateway"].end(), {"--publish", imu_publish});
+  if (imu_publish != "batches") r->topics.push_back("flydar/imu");
+  if (imu_publish != "samples") r->topics.push_back("flydar/imu_batch");
+  r->topics.insert(r->topics.end(), {"flydar/rate", "flydar/laser", "flydar/scan"});
   r->options.dir = flydar::testing::temp_dir("soak-" + name);
   r->options.domain = domain;
   r->options.imu_rate_hz = o.imu_hz;
@@ -103,6 +109,7 @@ std::unique_ptr<Run> start_run(const std::string& name, int domain, const Option
     const std::optional<std::string> saved = before ? std::optional<std::string>(before) : std::nullopt;
     if (it != r->options.env.end()) ::setenv("FLYDAR_DDS_DATA_SHARING", it->second.c_str(), 1);
     r->monitor = std::make_unique<fault::TopicMonitor>(domain, !o.deployed_load);
+    if (imu_publish != "samples" && !o.deployed_load) r->batches = std::make_unique<BatchMonitor>(domain);
     if (saved) {
       ::setenv("FLYDAR_DDS_DATA_SHARING", saved->c_str(), 1);
     } else {
@@ -112,6 +119,11 @@ std::unique_ptr<Run> start_run(const std::string& name, int domain, const Option
   r->set = std::make_unique<fault::LiveSet>(r->options);
   std::fprintf(stderr, "soak: %s set in %s (DDS domain %d)\n", name.c_str(), r->options.dir.c_str(), domain);
   return r;
+}
+
+fault::TopicStats stats_of(const Run& r, const std::string& topic) {
+  if (topic == "flydar/imu_batch") return r.batches ? r.batches->stats() : fault::TopicStats{};
+  return r.monitor->stats(topic);
 }
 
 // Running: rate tracking (flydar/scan needs it, so that is the check with --deployed-load).
@@ -134,7 +146,7 @@ bool begin_window(Run& r) {
     r.pids[s] = *pid;
     r.first[s] = r.last[s] = *p;
   }
-  for (const char* t : kTopics) r.t0[t] = r.monitor->stats(t);
+  for (const auto& t : r.topics) r.t0[t] = stats_of(r, t);
   r.health0 = r.monitor->health();
   return true;
 }
@@ -183,17 +195,18 @@ bool report(Run& r, const Options& o, double window_s) {
   std::printf("%-15s %7s %14s %12s %10s %8.2f %9s%s\n\n", "onboard total", "", "", "", "", r.cpu_total, "",
               cpu_ok ? "" : "   <-- FAIL");
 
-  std::printf("%-13s %10s %12s %9s %9s\n", "topic", "messages", "samples/s", "seq_gaps", "restarts");
-  for (const char* t : kTopics) {
-    const auto a = r.t0[t], b = r.monitor->stats(t);
-    if (o.deployed_load && std::string(t) != "flydar/scan") {
-      std::printf("%-13s %10s %12s %9s %9s   (not subscribed: --deployed-load)\n", t, "-", "-", "-", "-");
+  std::printf("%-16s %10s %12s %9s %9s\n", "topic", "messages", "samples/s", "seq_gaps", "restarts");
+  for (const auto& topic : r.topics) {
+    const char* t = topic.c_str();
+    const auto a = r.t0[topic], b = stats_of(r, topic);
+    if (o.deployed_load && topic != "flydar/scan") {
+      std::printf("%-16s %10s %12s %9s %9s   (not subscribed: --deployed-load)\n", t, "-", "-", "-", "-");
       continue;
     }
     const std::uint64_t gaps = b.seq_gaps - a.seq_gaps, restarts = b.seq_restarts - a.seq_restarts;
     const bool t_ok = gaps == 0 && restarts == 0 && b.messages > a.messages;
     ok = ok && t_ok;
-    std::printf("%-13s %10ju %12.1f %9ju %9ju%s\n", t, static_cast<std::uintmax_t>(b.messages - a.messages),
+    std::printf("%-16s %10ju %12.1f %9ju %9ju%s\n", t, static_cast<std::uintmax_t>(b.messages - a.messages),
                 static_cast<double>(b.items - a.items) / window_s, static_cast<std::uintmax_t>(gaps),
                 static_cast<std::uintmax_t>(restarts), t_ok ? "" : "   <-- FAIL");
   }
@@ -213,10 +226,10 @@ void print_comparison(Run& ref, Run& cur) {
 
 int run(const Options& o) {
   std::vector<std::unique_ptr<Run>> runs;
-  runs.push_back(start_run("current", flydar::testing::unique_domain(), o, {},
+  runs.push_back(start_run("current", flydar::testing::unique_domain(), o, o.imu_publish, {},
                            {{"FLYDAR_DDS_DATA_SHARING", o.data_sharing ? "1" : "0"}}));
   if (o.compare) {
-    runs.push_back(start_run("reference", claim_extra_domain(), o,
+    runs.push_back(start_run("reference", claim_extra_domain(), o, "samples",
                              {{"imu-gateway", {"--read-period-ms", "0"}}, {"laser-gateway", {"--read-pause-ms", "1"}}},
                              {{"FLYDAR_DDS_PIGGYBACK_HEARTBEATS", "1"}, {"FLYDAR_DDS_DATA_SHARING", "0"}}));
   }
@@ -274,6 +287,10 @@ int main(int argc, char** argv) {
                "(sequence gaps then checked on flydar/scan only)");
   app.add_flag("--compare", o.compare,
                "also run a reference set with the earlier read settings alongside, and print CPU side by side");
+  app.add_option("--imu-publish", o.imu_publish,
+                 "current set: the IMU gateway's --publish (samples: flydar/imu, batches: flydar/imu_batch, both)")
+      ->check(CLI::IsMember({"samples", "batches", "both"}))
+      ->capture_default_str();
   app.add_option("--data-sharing", o.data_sharing,
                  "current set: Fast DDS data-sharing between the onboard processes (FLYDAR_DDS_DATA_SHARING)")
       ->capture_default_str();

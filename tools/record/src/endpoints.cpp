@@ -12,6 +12,7 @@ namespace {
 
 constexpr TopicType kTopics[] = {
     {topics::kImu, "flydar::msg::ImuSample"},       {topics::kRate, "flydar::msg::RateEstimate"},
+    {topics::kImuBatch, "flydar::msg::ImuBatch"},
     {topics::kLaser, "flydar::msg::RangeBatch"},    {topics::kScan, "flydar::msg::PlanarScan"},
     {topics::kPose, "flydar::msg::Pose2DStamped"},  {topics::kMap, "flydar::msg::OccupancyGrid"},
     {topics::kHealth, "flydar::msg::Health"},       {topics::kTruthRate, "flydar::msg::TruthRate"},
@@ -74,6 +75,7 @@ template <typename F>
 auto with_type(std::string_view topic, F&& f) {
   using namespace msg;
   if (topic == topics::kImu) return f.template operator()<ImuSample>();
+  if (topic == topics::kImuBatch) return f.template operator()<ImuBatch>();
   if (topic == topics::kRate) return f.template operator()<RateEstimate>();
   if (topic == topics::kLaser) return f.template operator()<RangeBatch>();
   if (topic == topics::kScan) return f.template operator()<PlanarScan>();

@@ -4,6 +4,7 @@
 // | topic               | type           | family  |
 // |---------------------|----------------|---------|
 // | flydar/imu          | ImuSample      | Stream  |
+// | flydar/imu_batch    | ImuBatch       | Stream  |
 // | flydar/rate         | RateEstimate   | Stream  |
 // | flydar/laser        | RangeBatch     | Stream  |
 // | flydar/scan         | PlanarScan     | Stream  |
@@ -18,6 +19,7 @@
 namespace flydar::topics {
 
 inline constexpr std::string_view kImu = "flydar/imu";
+inline constexpr std::string_view kImuBatch = "flydar/imu_batch";  // the gateway's reads, batched (opt-in)
 inline constexpr std::string_view kRate = "flydar/rate";
 inline constexpr std::string_view kLaser = "flydar/laser";
 inline constexpr std::string_view kScan = "flydar/scan";

@@ -6,6 +6,8 @@
 #include "HealthPubSubTypes.h"
 #include "Imu.h"
 #include "ImuPubSubTypes.h"
+#include "ImuBatch.h"
+#include "ImuBatchPubSubTypes.h"
 #include "Laser.h"
 #include "LaserPubSubTypes.h"
 #include "Rate.h"
@@ -28,6 +30,7 @@ struct PubSubTypeOf;  // specialised below; a missing one is a compile error nam
     using type = ::flydar::msg::T##PubSubType; \
   };
 FLYDAR_DDS_TYPE(ImuSample)
+FLYDAR_DDS_TYPE(ImuBatch)
 FLYDAR_DDS_TYPE(RateEstimate)
 FLYDAR_DDS_TYPE(RangeBatch)
 FLYDAR_DDS_TYPE(PlanarScan)
