@@ -1,6 +1,6 @@
 # flydar_dds: the only place that talks to Fast DDS directly. Nodes link it; cores never do.
 flydar_add_library(flydar_dds
-  SOURCES src/participant.cpp src/qos.cpp src/data_sharing.cpp src/topics.cpp src/node.cpp
+  SOURCES src/participant.cpp src/qos.cpp src/topics.cpp src/node.cpp
   PUBLIC_DEPS flydar_msgs flydar_common fastrtps fastcdr)
 
 flydar_add_gtest(dds

@@ -13,6 +13,12 @@ vars:
   FLYDAR_IMU_DEVICE: "serial:///dev/ttyACM0:921600"
   FLYDAR_LASER_DEVICE: "serial:///dev/ttyUSB0:256000"
   FLYDAR_RATE_METHOD: own
+  # IMU to the rate estimator as one flydar/imu_batch message per gateway read, a read every 20 ms:
+  # at 1 kHz that is 50 DDS samples/s instead of 1,000 (the onboard set's CPU budget, tests/load).
+  # FLYDAR_IMU_PUBLISH=both adds the per-sample flydar/imu for other consumers (more CPU);
+  # samples = flydar/imu only. A 20 ms read adds at most 20 ms of rate latency (the assembler waits 200 ms).
+  FLYDAR_IMU_PUBLISH: batches
+  FLYDAR_IMU_READ_PERIOD_MS: "20"
   FLYDAR_ONBOARD_SLAM: "false"
 dds:
   profile_template: "${FLYDAR_DDS_TEMPLATE}"
@@ -20,7 +26,8 @@ stop_grace_s: 5
 services:
   imu-gateway:
     executable: flydar-imu-gateway
-    args: [--device, "${FLYDAR_IMU_DEVICE}"]
+    args: [--device, "${FLYDAR_IMU_DEVICE}", --publish, "${FLYDAR_IMU_PUBLISH}",
+           --read-period-ms, "${FLYDAR_IMU_READ_PERIOD_MS}"]
     restart: always
     max_restarts: 10
     backoff_initial_s: 0.2

@@ -1,5 +1,16 @@
 # Load: bench-soak (the onboard set at 1 kHz IMU and 16,000 laser samples/s; 10 min by default,
-# not run by CTest in full) and its 20 s version in CTest (load-soak-short, integration).
+# not run by CTest in full), its 20 s version in CTest (load-soak-short, integration), and the
+# process test of the batched IMU path the onboard set runs (load-imu-batch).
+
+# The batched IMU path between real processes (gateway -> both topics; estimator: same ticks).
+flydar_add_gtest(load-imu-batch SOURCES src/imu_batch_test.cpp
+  DEPS flydar_dds flydar_msgs flydar_imu_gateway_core flydar_test_support flydar_common LABELS integration TIMEOUT 120)
+foreach(e flydar-imu-gateway flydar-rate-estimator)
+  if(TARGET test-load-imu-batch AND TARGET ${e})
+    add_dependencies(test-load-imu-batch ${e})
+  endif()
+endforeach()
+
 if(NOT FLYDAR_BUILD_BENCH)
   return()
 endif()
@@ -11,8 +22,9 @@ foreach(e flydar-launch flydar-sim flydar-imu-gateway flydar-laser-gateway flyda
   endif()
 endforeach()
 if(FLYDAR_BUILD_TESTS)
-  # CPU here is a regression guard (50%), not the 10% target, which the set does not meet yet at
-  # 1 kHz IMU (see tests/load/README.md); loss and memory limits are the real ones.
+  # CPU here is a regression guard (50%), not the 10% target: the set meets < 10% on the shared
+  # development machine (tests/load/README.md), but CI runs ctest -j2 on a loaded 2-core machine,
+  # where wake-ups cost more; loss and memory limits are the real ones.
   add_test(NAME load-soak-short COMMAND bench-soak --duration-s 20 --warmup-s 5 --quiet --max-cpu-percent 50
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set_tests_properties(load-soak-short PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)

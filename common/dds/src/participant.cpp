@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "data_sharing.hpp"
 #include "flydar/common/config.hpp"
 
 namespace flydar::dds {
@@ -84,16 +83,13 @@ Participant::Participant(const ParticipantOptions& options) : name_(options.name
     discovery.initial_announcements.count = 10;
     discovery.initial_announcements.period = eprosima::fastrtps::Duration_t(0, 50'000'000);
   }
-  const bool sharing = data_sharing::decide(qos, options.name);
   domain_ = options.domain >= 0 ? options.domain : default_domain();
   participant_ = factory->create_participant(static_cast<eprosima::fastdds::dds::DomainId_t>(domain_), qos);
   if (!participant_) throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(domain_));
   publisher_ = participant_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");
-  if (sharing) data_sharing::remove_stale_segments(participant_->guid().guidPrefix);
-  spdlog::debug("DDS participant '{}' on domain {}{}{}", name_, domain_, from_xml ? " (XML profiles)" : " (UDPv4)",
-                sharing ? ", data-sharing on same-host Stream topics of fixed-size types" : "");
+  spdlog::debug("DDS participant '{}' on domain {}{}", name_, domain_, from_xml ? " (XML profiles)" : " (UDPv4)");
 }
 
 Participant::~Participant() {
@@ -107,8 +103,6 @@ Participant::~Participant() {
 eprosima::fastdds::dds::Topic* Participant::topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type) {
   std::lock_guard lock(mutex_);
   if (auto it = topics_.find(name); it != topics_.end()) return it->second;
-  // Endpoints take the type registered under the name: the fixed-size wrapper lets them share.
-  if (data_sharing::enabled(participant_)) type = data_sharing::fixed_size_type(std::move(type));
   const std::string type_name = type.get_type_name();
   if (participant_->find_type(type_name).empty()) {
     if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)

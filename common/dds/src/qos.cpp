@@ -3,7 +3,6 @@
 #include <cstdlib>
 #include <string>
 
-#include "data_sharing.hpp"
 #include "flydar/dds/topics.hpp"
 
 namespace flydar::dds {
@@ -56,17 +55,6 @@ void apply_family(Qos& qos, std::string_view topic, const EndpointOptions& optio
   }
   qos.resource_limits().allocated_samples = std::min(qos.resource_limits().max_samples, 64);
 }
-
-// Data-sharing (data_sharing.hpp) on Stream topics when the participant opted in; Fast DDS then
-// uses it with every same-host peer that also asks for it and UDP with the others.
-template <typename Qos>
-void apply_data_sharing(Qos& qos, const DomainParticipant* participant, std::string_view topic) {
-  if (topics::family_of(topic) == QosFamily::Stream && data_sharing::enabled(participant)) {
-    qos.data_sharing().automatic();
-  } else {
-    qos.data_sharing().off();
-  }
-}
 }  // namespace
 
 DataWriterQos writer_qos(Publisher* publisher, std::string_view topic, const EndpointOptions& options) {
@@ -90,7 +78,7 @@ DataWriterQos writer_qos(Publisher* publisher, std::string_view topic, const End
     // Readers acknowledge on heartbeats: a short period makes wait_for_acknowledgments() prompt.
     qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(options.heartbeat_period_s);
   }
-  apply_data_sharing(qos, publisher->get_participant(), topic);
+  qos.data_sharing().off();
   return qos;
 }
 
@@ -99,7 +87,7 @@ DataReaderQos reader_qos(Subscriber* subscriber, std::string_view topic, const E
   if (options.from_profile && subscriber->get_datareader_qos_from_profile(std::string(topic), qos) == ReturnCode_t::RETCODE_OK)
     return qos;
   apply_family(qos, topic, options);
-  apply_data_sharing(qos, subscriber->get_participant(), topic);
+  qos.data_sharing().off();
   return qos;
 }
 

@@ -5,9 +5,13 @@
 // /proc/<pid>/stat) and peak RSS (VmHWM) at the start and the end of the window, and per topic
 // the messages, samples/s and sequence gaps, and each service's Health drop counters.
 //
+// The current set runs the IMU gateway as deploy/sets/onboard.yaml does: --publish batches (one
+// ImuBatch per read on flydar/imu_batch, which the rate estimator takes) every --read-period-ms 20
+// (--imu-publish, --imu-read-period-ms change that, e.g. "samples" and 5 for the session-3 set).
+//
 // --compare runs a second, complete set at the same time on its own DDS domain with the earlier
-// settings (IMU gateway: one read per datagram, --read-period-ms 0; laser gateway: 1 ms read
-// pause; DDS Stream writers with Fast DDS's per-sample piggyback heartbeats,
+// settings (IMU gateway: flydar/imu per sample, one read per datagram, --read-period-ms 0; laser
+// gateway: 1 ms read pause; DDS Stream writers with Fast DDS's per-sample piggyback heartbeats,
 // FLYDAR_DDS_PIGGYBACK_HEARTBEATS=1), so both see the same machine load, and prints their CPU
 // side by side.
 //
@@ -25,11 +29,9 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <optional>
 #include <thread>
 
 #include "flydar/common/cli.hpp"
@@ -53,8 +55,9 @@ struct Options {
   bool quiet = false;
   bool deployed_load = false;
   bool compare = false;
-  bool data_sharing = false;
+  // Current set: the IMU gateway as deploy/sets/onboard.yaml runs it.
   std::string imu_publish = "batches";
+  double imu_read_period_ms = 20.0;
 };
 
 // A second domain for the reference set, outside the tests' 100..219, held with an flock.
@@ -101,21 +104,8 @@ std::unique_ptr<Run> start_run(const std::string& name, int domain, const Option
   r->options.restart = "never";  // a crash must show, not be papered over
   r->options.service_args = std::move(service_args);
   r->options.env = std::move(env);
-  {
-    // The monitor is a same-host consumer like any other: it joins the set's data-sharing choice
-    // (read from the environment when its participant is created).
-    const auto it = r->options.env.find("FLYDAR_DDS_DATA_SHARING");
-    const char* before = std::getenv("FLYDAR_DDS_DATA_SHARING");
-    const std::optional<std::string> saved = before ? std::optional<std::string>(before) : std::nullopt;
-    if (it != r->options.env.end()) ::setenv("FLYDAR_DDS_DATA_SHARING", it->second.c_str(), 1);
-    r->monitor = std::make_unique<fault::TopicMonitor>(domain, !o.deployed_load);
-    if (imu_publish != "samples" && !o.deployed_load) r->batches = std::make_unique<BatchMonitor>(domain);
-    if (saved) {
-      ::setenv("FLYDAR_DDS_DATA_SHARING", saved->c_str(), 1);
-    } else {
-      ::unsetenv("FLYDAR_DDS_DATA_SHARING");
-    }
-  }
+  r->monitor = std::make_unique<fault::TopicMonitor>(domain, !o.deployed_load);
+  if (imu_publish != "samples" && !o.deployed_load) r->batches = std::make_unique<BatchMonitor>(domain);
   r->set = std::make_unique<fault::LiveSet>(r->options);
   std::fprintf(stderr, "soak: %s set in %s (DDS domain %d)\n", name.c_str(), r->options.dir.c_str(), domain);
   return r;
@@ -226,12 +216,14 @@ void print_comparison(Run& ref, Run& cur) {
 
 int run(const Options& o) {
   std::vector<std::unique_ptr<Run>> runs;
-  runs.push_back(start_run("current", flydar::testing::unique_domain(), o, o.imu_publish, {},
-                           {{"FLYDAR_DDS_DATA_SHARING", o.data_sharing ? "1" : "0"}}));
+  std::map<std::string, std::vector<std::string>> current_args;
+  current_args["imu-gateway"] = {"--read-period-ms", std::to_string(o.imu_read_period_ms)};
+  runs.push_back(start_run("current", flydar::testing::unique_domain(), o, o.imu_publish, current_args,
+                           {}));
   if (o.compare) {
     runs.push_back(start_run("reference", claim_extra_domain(), o, "samples",
                              {{"imu-gateway", {"--read-period-ms", "0"}}, {"laser-gateway", {"--read-pause-ms", "1"}}},
-                             {{"FLYDAR_DDS_PIGGYBACK_HEARTBEATS", "1"}, {"FLYDAR_DDS_DATA_SHARING", "0"}}));
+                             {{"FLYDAR_DDS_PIGGYBACK_HEARTBEATS", "1"}}));
   }
   for (auto& r : runs) {
     if (!wait_running(*r, o)) return 1;
@@ -288,12 +280,14 @@ int main(int argc, char** argv) {
   app.add_flag("--compare", o.compare,
                "also run a reference set with the earlier read settings alongside, and print CPU side by side");
   app.add_option("--imu-publish", o.imu_publish,
-                 "current set: the IMU gateway's --publish (samples: flydar/imu, batches: flydar/imu_batch, both)")
+                 "current set: the IMU gateway's --publish (samples: flydar/imu, batches: flydar/imu_batch, both; "
+                 "deploy/sets/onboard.yaml)")
       ->check(CLI::IsMember({"samples", "batches", "both"}))
       ->capture_default_str();
-  app.add_option("--data-sharing", o.data_sharing,
-                 "current set: Fast DDS data-sharing between the onboard processes (FLYDAR_DDS_DATA_SHARING)")
-      ->capture_default_str();
+  app.add_option("--imu-read-period-ms", o.imu_read_period_ms,
+                 "current set: the IMU gateway's --read-period-ms (deploy/sets/onboard.yaml)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 50.0));
   if (auto rc = flydar::cli::parse(app, argc, argv)) return *rc;
   return flydar::cli::guarded_main("bench-soak", [&] { return flydar::load::run(o); });
 }
