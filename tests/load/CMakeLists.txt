@@ -10,6 +10,14 @@ foreach(e flydar-imu-gateway flydar-rate-estimator)
     add_dependencies(test-load-imu-batch ${e})
   endif()
 endforeach()
+# kill -9 of the gateway and the estimator under the onboard settings (batches every 20 ms).
+flydar_add_gtest(load-imu-batch-kill SOURCES src/imu_batch_kill_test.cpp src/batch_monitor.cpp
+  DEPS flydar_fault_live flydar_dds flydar_msgs LABELS integration TIMEOUT 120 SERIAL)
+foreach(e flydar-launch flydar-sim flydar-imu-gateway flydar-laser-gateway flydar-rate-estimator flydar-scan-assembler)
+  if(TARGET test-load-imu-batch-kill AND TARGET ${e})
+    add_dependencies(test-load-imu-batch-kill ${e})
+  endif()
+endforeach()
 
 if(NOT FLYDAR_BUILD_BENCH)
   return()

@@ -110,19 +110,18 @@ class Pipeline {
     last_gap = s.sequence_gaps;
   }
 
-
   void write_batch(const msg::ImuBatch& b) {
     const auto n = b.samples().size();
     if (batch_writer_->write(b)) {
       published_in_batches_ += n;
-      count_out(n, b.samples().back());
+      count_out(n, b.samples().front());  // latency of the oldest: what waited longest
     } else {
       node_.health().drop("writer_refused", n);
     }
   }
-  void count_out(std::uint64_t n, const msg::ImuSample& newest) {
+  void count_out(std::uint64_t n, const msg::ImuSample& sample) {
     node_.health().out(n);
-    node_.health().latency_s(ns_to_s(host_now_ns() - dds::from_msg_time(newest.stamp())));
+    node_.health().latency_s(ns_to_s(host_now_ns() - dds::from_msg_time(sample.stamp())));
   }
 
   dds::Node& node_;

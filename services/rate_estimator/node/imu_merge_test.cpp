@@ -50,5 +50,15 @@ TEST(ImuMerge, ARestartedGatewayCountingFromZeroIsNew) {
   EXPECT_EQ(merge.duplicates(), 1u);
 }
 
+TEST(ImuMerge, ARestartedGatewayWithAnEarlierClockIsNewToo) {
+  ImuMerge merge;
+  EXPECT_TRUE(merge.accept(sample(90'000, kT0)));
+  // Restarted after the host clock was stepped back: seq 0, an earlier stamp. Far behind the
+  // newest seq, so no duplicate (those are never older than the topics' history).
+  EXPECT_TRUE(merge.accept(sample(0, kT0 - 3000 * kMs)));
+  EXPECT_TRUE(merge.accept(sample(1, kT0 - 2999 * kMs)));
+  EXPECT_FALSE(merge.accept(sample(0, kT0 - 3000 * kMs)));
+}
+
 }  // namespace
 }  // namespace flydar::rate
