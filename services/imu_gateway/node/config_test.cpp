@@ -20,12 +20,11 @@ TEST(ImuGatewayConfig, ShippedFilesLoad) {
     SampleBuilderConfig c;
     EXPECT_NO_THROW({
       map.get("device", device).get("baud", baud).get("replay", replay).get("read_period_ms", read_period_ms, 0.0, 50.0);
-      map.get("publish", publish);
+      map.get_enum("publish", publish, {{"samples", "samples"}, {"batches", "batches"}, {"both", "both"}});
       ConfigMap g = map.section("gateway");
       load(g, c);
       map.finish();
     }) << e.path();
-    EXPECT_TRUE(publish.empty() || publish == "samples" || publish == "batches" || publish == "both") << e.path();
     ++n;
   }
   EXPECT_GE(n, 1);

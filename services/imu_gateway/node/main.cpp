@@ -227,7 +227,8 @@ int run(int argc, char** argv) {
   if (const auto path = cli::find_config_path(argc, argv)) {
     ConfigMap map = ConfigMap::load_file(*path);
     map.get("device", o.device).get("baud", o.baud, 50u, 20'000'000u);
-    map.get("replay", o.replay).get("read_period_ms", o.read_period_ms, 0.0, 50.0).get("publish", o.publish);
+    map.get("replay", o.replay).get("read_period_ms", o.read_period_ms, 0.0, 50.0);
+    map.get_enum("publish", o.publish, {{"samples", "samples"}, {"batches", "batches"}, {"both", "both"}});
     ConfigMap g = map.section("gateway");
     load(g, o.gateway);
     map.finish();
@@ -245,12 +246,11 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(0.0, 50.0));
   app.add_option("--publish", o.publish,
                  "samples: flydar/imu, one DDS sample per measurement; batches: flydar/imu_batch, one per read; both")
+      ->check(CLI::IsMember({"samples", "batches", "both"}))
       ->capture_default_str();
   double range_dps = o.gateway.gyro_range_rad_s * 180.0 / 3.141592653589793;
   app.add_option("--gyro-range-dps", range_dps, "gyro full-scale range, deg/s")->capture_default_str();
   if (auto rc = cli::parse(app, argc, argv)) return *rc;
-  if (o.publish != "samples" && o.publish != "batches" && o.publish != "both")
-    throw cli::UsageError("--publish / publish: '" + o.publish + "' is not samples, batches or both");
   o.gateway.gyro_range_rad_s = range_dps * 3.141592653589793 / 180.0;
   if (o.device.empty()) throw cli::UsageError("--device is required (or device: in the config)");
   std::string error;
