@@ -10,6 +10,7 @@
 
 #include "CommonPubSubTypes.h"
 #include "HealthPubSubTypes.h"
+#include "ImuBatchPubSubTypes.h"
 #include "ImuPubSubTypes.h"
 #include "LaserPubSubTypes.h"
 #include "RatePubSubTypes.h"
@@ -131,6 +132,28 @@ RunSummary evaluate(const std::string& mcap_path, const Options& o) {
   bool have_offset = false;
   std::int64_t last_offset = 0;
 
+  // One IMU sample, from flydar/imu or inside flydar/imu_batch (a recording of a gateway that
+  // publishes both holds every sample twice: taken once, by its seq).
+  std::set<std::uint32_t> imu_seen;
+  auto take_imu = [&](const msg::ImuSample& e) {
+    if (!imu_seen.insert(e.seq()).second) return;
+    if (e.gyro_clipping() & 4) saturated++;
+    // The host stamp minus the device clock changes only by the drift (ppm) between samples
+    // of a good clock mapping; a step moves every later stamp and shows as a rate spike.
+    const std::int64_t offset = ns(e.stamp()) - static_cast<std::int64_t>(e.device_time_us()) * 1000;
+    if (have_offset) {
+      const double step_us = std::abs(static_cast<double>(offset - last_offset)) / 1e3;
+      s.imu_mapping_max_step_us = std::max(s.imu_mapping_max_step_us, step_us);
+      if (step_us > 100.0) s.imu_mapping_steps++;
+    }
+    have_offset = true;
+    last_offset = offset;
+    if (e.seq() % 4 == 0) {
+      gyro_t.push_back(static_cast<double>(ns(e.stamp())));
+      gyro_hz.push_back(rad_s_to_hz(e.gyro().z()));
+    }
+  };
+
   mcap::MessageView m;
   auto cursor = reader.messages();
   while (cursor.next(m)) {
@@ -181,21 +204,15 @@ RunSummary evaluate(const std::string& mcap_path, const Options& o) {
       msg::ImuSample e;
       if (decode<msg::ImuSamplePubSubType>(m, e)) {
         seqs[topic].push_back(e.seq());
-        if (e.gyro_clipping() & 4) saturated++;
-        // The host stamp minus the device clock changes only by the drift (ppm) between samples
-        // of a good clock mapping; a step moves every later stamp and shows as a rate spike.
-        const std::int64_t offset = ns(e.stamp()) - static_cast<std::int64_t>(e.device_time_us()) * 1000;
-        if (have_offset) {
-          const double step_us = std::abs(static_cast<double>(offset - last_offset)) / 1e3;
-          s.imu_mapping_max_step_us = std::max(s.imu_mapping_max_step_us, step_us);
-          if (step_us > 100.0) s.imu_mapping_steps++;
-        }
-        have_offset = true;
-        last_offset = offset;
-        if (e.seq() % 4 == 0) {
-          gyro_t.push_back(static_cast<double>(ns(e.stamp())));
-          gyro_hz.push_back(rad_s_to_hz(e.gyro().z()));
-        }
+        take_imu(e);
+      }
+    } else if (topic == "flydar/imu_batch") {
+      // The onboard set's batched IMU path (one message per gateway read): the batches' own seq
+      // shows lost messages; the samples inside count as IMU samples like flydar/imu's.
+      msg::ImuBatch b;
+      if (decode<msg::ImuBatchPubSubType>(m, b)) {
+        seqs[topic].push_back(b.seq());
+        for (const auto& e : b.samples()) take_imu(e);
       }
     } else if (topic == "flydar/laser") {
       msg::RangeBatch e;
@@ -229,8 +246,8 @@ RunSummary evaluate(const std::string& mcap_path, const Options& o) {
     s.service_drop_reasons[name] = reasons;
   }
   if (s.scans) s.mean_points_per_scan = static_cast<double>(points) / static_cast<double>(s.scans);
-  const auto imu_n = s.topics.count("flydar/imu") ? s.topics["flydar/imu"].messages : 0;
-  if (imu_n) s.gyro_saturated_fraction = static_cast<double>(saturated) / static_cast<double>(imu_n);
+  if (!imu_seen.empty())
+    s.gyro_saturated_fraction = static_cast<double>(saturated) / static_cast<double>(imu_seen.size());
 
   // Rate and heading against truth, from the first lock + settle time on.
   const Series heading_u = unwrap(truth_heading);

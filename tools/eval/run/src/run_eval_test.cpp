@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "ImuBatchPubSubTypes.h"
 #include "ImuPubSubTypes.h"
 #include "RatePubSubTypes.h"
 #include "SlamPubSubTypes.h"
@@ -115,6 +116,38 @@ TEST(RunEval, ComputesRateHeadingAteAndLoss) {
   EXPECT_TRUE(std::filesystem::exists(o.out_dir + "/rate.png"));
   const auto text = eval::run::format(s);
   EXPECT_NE(text.find("samples lost      2"), std::string::npos) << text;
+  std::filesystem::remove_all(dir);
+}
+
+// The onboard set records flydar/imu_batch instead of flydar/imu: its samples count the same, and a
+// lost batch shows as a gap of the batch seq.
+TEST(RunEval, ReadsBatchedImu) {
+  const auto dir = std::filesystem::temp_directory_path() / ("flydar-eval-run-batch-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "run.mcap").string();
+  const std::int64_t t0 = 1'800'000'000LL * kNsPerSec;
+  {
+    SyntheticRun run(path);
+    for (std::uint32_t b = 0; b < 100; ++b) {
+      if (b == 50) continue;  // one batch lost
+      msg::ImuBatch batch;
+      batch.seq(b);
+      for (std::uint32_t k = 0; k < 4; ++k) {
+        msg::ImuSample imu;
+        const std::uint32_t seq = 4 * b + k;
+        imu.stamp(stamp(t0 + static_cast<std::int64_t>(seq) * kNsPerMs));
+        imu.seq(seq);
+        imu.gyro_clipping(k == 0 ? 0 : 4);  // three of four saturated
+        batch.samples().push_back(imu);
+      }
+      run.put<msg::ImuBatchPubSubType>("flydar/imu_batch", batch, t0 + static_cast<std::int64_t>(4 * b) * kNsPerMs);
+    }
+    run.close();
+  }
+  const auto s = eval::run::evaluate(path, {});
+  EXPECT_EQ(s.topics.at("flydar/imu_batch").messages, 99u);
+  EXPECT_EQ(s.topics.at("flydar/imu_batch").seq_gaps, 1u);
+  EXPECT_NEAR(s.gyro_saturated_fraction, 0.75, 1e-9);
   std::filesystem::remove_all(dir);
 }
 
