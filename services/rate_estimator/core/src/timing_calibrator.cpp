@@ -59,7 +59,7 @@ void TimingCalibrator::on_mag(double t, double age, double mx, double my, double
     run_shift_ = 0;
   }
   // Gyro heading at the sample's model instant (the rate over this interval is g_).
-  const Sample s{t, age, mx, my, w, heading_ - g_ * age};
+  const Sample s{t, age, mx, my, w, heading_ - g_ * age, total_shift_};
   if (run_.size() < static_cast<std::size_t>(config_.max_run_samples)) {
     run_.push_back(s);
   } else {
@@ -113,6 +113,7 @@ bool fit_run(std::size_t n, const At& at, const TimingCalibrator::UnitOf& unit_o
     nb = 0;
   };
   const double t0 = at(0).t;
+  const double ref_shift = at(n - 1).shift;
   double yy = 0, sum_w = 0, sum_w2 = 0;
   double last = 0;
   bool have = false;
@@ -122,7 +123,10 @@ bool fit_run(std::size_t n, const At& at, const TimingCalibrator::UnitOf& unit_o
     double ux = 0, uy = 0;
     if (!unit_of(s.mx, s.my, ux, uy)) continue;
     const double phase = std::atan2(-uy, ux);
-    double y = wrap_pi_fast(phase - s.gyro_heading);
+    // Against the model of the run's last sample: where the model moved the instants d later since
+    // this sample was taken, its instant is d later too, where the gyro heading was w d further on
+    // (the same re-referencing as the closed runs' shift_at in combine()).
+    double y = wrap_pi_fast(phase - s.gyro_heading - s.w * (ref_shift - s.shift));
     if (have) y = last + wrap_pi_fast(y - last);  // unwrapped through the run
     last = y;
     have = true;

@@ -44,9 +44,10 @@ struct TimingCalibratorConfig {
                                 // samples, then at twice as many each time (the cost per sample
                                 // stays bounded), once the run is full every max_run_samples
   int max_kept_runs = 8;        // closed runs kept for re-evaluation
-  double max_model_shift_s = 3e-4;  // the sample-instant model moved its instants this far: run restarts
-                                    // (1e-4 restarted the spin-up run over and over with a few us of
-                                    // stamp noise: no calibration at all, 2-4 deg of heading)
+  double max_model_shift_s = 2e-3;  // the sample-instant model moved its instants this far: run restarts.
+                                    // Smaller moves are re-referenced at the fit (a sample's instant
+                                    // moves with the model); restarting at 0.1 ms lost the spin-up run
+                                    // to a few us of stamp noise: no calibration, 2-4 deg of heading
 };
 
 class TimingCalibrator {
@@ -81,6 +82,7 @@ class TimingCalibrator {
  private:
   struct Sample {
     double t, age, mx, my, w, gyro_heading;
+    double shift;  // the model's total shift when taken: the fit re-references it to the run's last sample
   };
   struct Run {
     std::vector<Sample> samples;  // in time order
