@@ -10,6 +10,11 @@ function(flydar_target_warnings target)
   if(FLYDAR_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  if(FLYDAR_SANITIZE)
+    # GCC 12 reports std::vector fills as overflowing when ASan's checks are inlined (a known
+    # false positive of -Wstringop-overflow under -fsanitize=address); the plain build keeps it.
+    target_compile_options(${target} PRIVATE -Wno-stringop-overflow)
+  endif()
 endfunction()
 
 function(flydar_target_sanitize target)
@@ -52,6 +57,10 @@ function(flydar_add_gtest name)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 120)
   endif()
+  if(FLYDAR_SANITIZE)
+    # Sanitized code runs 2-4x slower (the whole suite runs so in CI): the limits scale with it.
+    math(EXPR A_TIMEOUT "${A_TIMEOUT} * 3")
+  endif()
   if(NOT A_LABELS)
     set(A_LABELS unit)
   endif()
@@ -81,6 +90,7 @@ function(flydar_add_bench name)
   target_compile_definitions(bench-${name} PRIVATE
     FLYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLYDAR_BINARY_DIR="${PROJECT_BINARY_DIR}")
   flydar_target_warnings(bench-${name})
+  flydar_target_sanitize(bench-${name})
 endfunction()
 
 # Adds every immediate subfolder of `parent` that has a CMakeLists.txt, in name order.

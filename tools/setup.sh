@@ -6,8 +6,9 @@
 #
 # --ci turns compiler warnings into errors and builds optimised without debug information
 # (Release at -O2: a third less compile time than RelWithDebInfo on CI's 2 cores; the default
-# build keeps -O2 -g for debugging). Safe to rerun: it only installs what is missing and rebuilds
-# what changed.
+# build keeps -O2 -g for debugging). --sanitize builds every target with those sanitizers, the
+# usual way: -O1 with line tables, the first report fatal (tools/test.sh's asan stage).
+# Safe to rerun: it only installs what is missing and rebuilds what changed.
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -64,6 +65,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+if [ -n "$sanitize" ]; then
+  build_type=RelWithDebInfo
+  flag_args=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
+             -DCMAKE_CXX_FLAGS="-fno-sanitize-recover=all")
+fi
 if [ ! -f "$build_dir/build.ninja" ] || [ "$werror" = ON ] || [ -n "$sanitize" ]; then
   cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" \
         -DFLYDAR_WERROR="$werror" -DFLYDAR_SANITIZE="$sanitize" "${flag_args[@]}"

@@ -8,6 +8,11 @@
 #   sanitize  an ASan + UBSan build (build-asan/) of the parsers' and cores' test
 #             binaries (FLYDAR_SANITIZE_TESTS; list below), run one after the other
 #   fuzz      tools/fuzz.sh: every libFuzzer target for FLYDAR_FUZZ_SECONDS (default 15) each
+#   asan      optional (not in the default list: its build takes 1.4x the main build and the SLAM
+#             core's tests run ~50x slower, together past CI's time): the whole CTest suite on an
+#             ASan + UBSan build of everything (build-asan-all/, or FLYDAR_ASAN_ALL_BUILD_DIR):
+#             warnings as errors, -O1 with line tables, the first report fatal, leak checks on;
+#             every process a test starts is sanitized too
 #   tsan      optional (not in the default list: its build alone takes longer than CI allows): a
 #             ThreadSanitizer build (build-tsan/) of the multi-threaded tests (FLYDAR_TSAN_TESTS;
 #             list below), run one after the other; every process they start is built with TSan
@@ -74,6 +79,18 @@ sanitized_build() {
   run_binaries "$dir" "$@"
 }
 
+# Sanitizer settings for every sanitized process (tests and the services they start).
+sanitizer_env() {
+  # new_delete_type_mismatch=0: libfastrtps 2.9.1 deletes its statistics readers through a base
+  # of another size (StatisticsReaderImpl, on every DataReader deletion); ASan cannot suppress a
+  # report by library, so the check is off for every process. Our own code is covered by
+  # -Wnon-virtual-dtor (-Werror), which rejects the usual cause, a polymorphic base without a
+  # virtual destructor.
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0:${ASAN_OPTIONS:-}"
+  export LSAN_OPTIONS="suppressions=$here/tools/sanitizer/lsan.supp:print_suppressions=0:${LSAN_OPTIONS:-}"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
+}
+
 stage_main() {
   "$here/tools/setup.sh" --ci --build-dir "$build_dir" || return 1
   prepare_host
@@ -87,6 +104,13 @@ stage_sanitize() {
   UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
     sanitized_build "${FLYDAR_ASAN_BUILD_DIR:-$here/build-asan}" address,undefined \
       ${FLYDAR_SANITIZE_TESTS:-$sanitize_tests_default}
+}
+stage_asan() {
+  local dir="${FLYDAR_ASAN_ALL_BUILD_DIR:-$here/build-asan-all}"
+  "$here/tools/setup.sh" --ci --sanitize address,undefined --build-dir "$dir" || return 1
+  sanitizer_env
+  prepare_host
+  (cd "$dir" && ctest --output-on-failure -j "$(nproc)" --timeout 1800 "$@")
 }
 stage_tsan() {
   "$here/tools/setup.sh" --no-build >/dev/null || return 1
@@ -111,8 +135,8 @@ status=0
 IFS=',' read -r -a stage_list <<<"$stages"
 for s in "${stage_list[@]}"; do
   case "$s" in
-    main|sanitize|fuzz|tsan) ;;
-    *) echo "test.sh: unknown stage '$s' (main, sanitize, fuzz, tsan)" >&2; exit 2 ;;
+    main|sanitize|fuzz|asan|tsan) ;;
+    *) echo "test.sh: unknown stage '$s' (main, sanitize, fuzz, asan, tsan)" >&2; exit 2 ;;
   esac
   echo "==== stage $s ===="
   start=$(date +%s)

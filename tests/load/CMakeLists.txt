@@ -33,7 +33,17 @@ if(FLYDAR_BUILD_TESTS)
   # CPU here is a regression guard (50%), not the 10% target: the set meets < 10% on the shared
   # development machine (tests/load/README.md), but CI runs ctest -j2 on a loaded 2-core machine,
   # where wake-ups cost more; loss and memory limits are the real ones.
-  add_test(NAME load-soak-short COMMAND bench-soak --duration-s 20 --warmup-s 5 --quiet --max-cpu-percent 50
+  set(soak_limits --max-cpu-percent 50)
+  set(soak_timeout 120)
+  if(FLYDAR_SANITIZE)
+    # Under ASan every process carries shadow memory and a quarantine of freed blocks (up to
+    # 256 MB) and runs 2-4x slower: RSS and CPU say nothing about the real services there. The
+    # sanitized run (tools/test.sh asan stage) keeps the loss checks, with limits only a runaway
+    # trips; the real limits hold in the optimised build (tools/test.sh main stage, bench-soak).
+    set(soak_limits --max-cpu-percent 400 --max-rss-mb 1024)
+    set(soak_timeout 360)
+  endif()
+  add_test(NAME load-soak-short COMMAND bench-soak --duration-s 20 --warmup-s 5 --quiet ${soak_limits}
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-  set_tests_properties(load-soak-short PROPERTIES LABELS integration TIMEOUT 120 RUN_SERIAL TRUE)
+  set_tests_properties(load-soak-short PROPERTIES LABELS integration TIMEOUT ${soak_timeout} RUN_SERIAL TRUE)
 endif()

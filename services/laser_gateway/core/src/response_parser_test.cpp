@@ -208,7 +208,7 @@ TEST(ResponseParser, NewDescriptorInsideAStreamStartsANewStream) {
 
 TEST(ResponseParser, ResetDropsPartialInput) {
   Bytes in = stream_bytes(FrameFormat::Standard, 10);
-  in.resize(in.size() - 2);
+  in.erase(in.end() - 2, in.end());  // the last two bytes of the stream never arrive
   ResponseParser p;
   p.feed(in);
   p.reset();
