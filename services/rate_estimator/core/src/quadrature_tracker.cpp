@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "flydar/common/frames.hpp"
@@ -12,6 +13,13 @@
 namespace flydar::rate {
 namespace {
 enum : int { kPsi = 0, kW = 1, kC = 2, kB = 3, kD = 4, kE = 5, kGc = 6, kGs = 7 };
+
+// f(std::integral_constant<int, i>) for i = 0..N-1, unrolled at compile time.
+template <int N, class F>
+inline void for_each_index(F&& f) {
+  [&]<int... I>(std::integer_sequence<int, I...>) { (f(std::integral_constant<int, I>{}), ...); }
+  (std::make_integer_sequence<int, N>{});
+}
 }
 
 QuadratureTracker::QuadratureTracker(const QuadratureTrackerConfig& config)
@@ -109,13 +117,13 @@ void QuadratureTracker::predict(double dt) {
 }
 
 double QuadratureTracker::update(double innovation, const Row& h, double r, double* variance) {
-  // Fixed-size views of the state and its covariance (the arrays stay plain members).
-  using Vec = Eigen::Matrix<double, kN, 1>;
-  Eigen::Map<Eigen::Matrix<double, kN, kN, Eigen::RowMajor>> p(&p_[0][0]);
+  // Row-wise with fixed-size vectors (each row operation unrolled into a few vector
+  // instructions; the rank-1 downdate's rows unrolled at compile time too).
+  using Row8 = Eigen::Matrix<double, 1, kN>;
   // v = P h'. P is symmetric, so v is the sum of the rows h selects.
-  Vec v = Vec::Zero();
+  Row8 v = Row8::Zero();
+  for (int k = 0; k < h.n; ++k) v.noalias() += h.value[k] * Eigen::Map<const Row8>(p_[h.index[k]]);
   double s = r;
-  for (int k = 0; k < h.n; ++k) v.noalias() += h.value[k] * p.row(h.index[k]).transpose();
   for (int k = 0; k < h.n; ++k) s += h.value[k] * v[h.index[k]];
   if (variance) *variance = s;
   if (!(s > 0) || !std::isfinite(innovation)) {
@@ -130,11 +138,11 @@ double QuadratureTracker::update(double innovation, const Row& h, double r, doub
   // that is P' = P - v v' / s everywhere except P_dd, which keeps its value.
   const bool consider = !correct_timing_;
   const double d = x_[kD];
-  Eigen::Map<Vec>(x_) += v * (innovation / s);
+  Eigen::Map<Row8>(x_) += v * (innovation / s);
   if (consider) x_[kD] = d;
   const double p_dd = p_[kD][kD];
-  const Vec a = v / std::sqrt(s);  // P -= a a': a_i a_j = a_j a_i, P stays exactly symmetric
-  p.noalias() -= a * a.transpose();
+  const Row8 a = v / std::sqrt(s);  // P -= a a': a_i a_j = a_j a_i, P stays exactly symmetric
+  for_each_index<kN>([&](auto i) { Eigen::Map<Row8>(p_[i()]) -= a[i()] * a; });
   if (consider) p_[kD][kD] = p_dd;
   return nis;
 }
