@@ -69,12 +69,24 @@ double QuadratureTracker::accel_noise_m_s2() const {
   return std::sqrt(std::max(accel_var_, config_.accel_noise_m_s2 * config_.accel_noise_m_s2));
 }
 
+const QuadratureTracker::Response& QuadratureTracker::response(Response& cache, double dt) const {
+  if (dt != cache.dt) {
+    // First-order rate response towards the target c:  w(t+dt) = c + (w - c) beta.
+    const double tau = config_.rate_time_constant_s;
+    const double beta = std::exp(-dt / tau);
+    cache.dt = dt;
+    cache.f01 = tau * (1.0 - beta);
+    cache.f02 = dt - cache.f01;
+    cache.f11 = beta;
+    cache.f12 = 1.0 - beta;
+  }
+  return cache;
+}
+
 void QuadratureTracker::predict(double dt) {
   if (dt <= 0) return;
-  // First-order rate response towards the target c:  w(t+dt) = c + (w - c) beta.
-  const double tau = config_.rate_time_constant_s;
-  const double beta = std::exp(-dt / tau);
-  const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
+  const Response& f = response(predict_response_, dt);
+  const double f01 = f.f01, f02 = f.f02, f11 = f.f11, f12 = f.f12;
   x_[kPsi] = wrap_2pi_fast(x_[kPsi] + f01 * x_[kW] + f02 * x_[kC]);  // kept in [0, 2 pi)
   x_[kW] = f11 * x_[kW] + f12 * x_[kC];
   // P = F P F' + Q; F is the identity except rows psi and w. Rows 0 and 1 of F P (vectors); of
@@ -91,29 +103,46 @@ void QuadratureTracker::predict(double dt) {
   p_[0][1] = f11 * r0[1] + f12 * r0[2];
   p_[1][0] = r1[0] + f01 * r1[1] + f02 * r1[2];
   p_[1][1] = f11 * r1[1] + f12 * r1[2];
-  for (int i = 2; i < kN; ++i) {
+  for_each_index<kN - 2>([&](auto j) {
+    constexpr int i = j() + 2;
     p_[i][0] = r0[i];
     p_[i][1] = r1[i];
-  }
+  });
   // The target walks (a Wiener process of intensity sigma^2); through the first-order response
-  // it reaches w and psi as its first and second integrals / tau (dt << tau).
+  // it reaches w and psi as its first and second integrals / tau (dt << tau). Like the response,
+  // the noise is kept for the last dt and intensity.
   const double sigma = t_ < manoeuvre_until_ ? config_.target_walk_manoeuvre : config_.target_walk;
-  const double q = sigma * sigma;
-  const double dt2 = dt * dt, dt3 = dt2 * dt, it = 1.0 / tau;
-  p_[2][2] += q * dt;
-  p_[1][2] += q * dt2 / 2.0 * it;
-  p_[1][1] += q * dt3 / 3.0 * it * it;
-  p_[0][2] += q * dt3 / 6.0 * it;
-  p_[0][1] += q * dt2 * dt2 / 8.0 * it * it;
-  p_[0][0] += q * dt3 * dt2 / 20.0 * it * it;
+  Noise& q = noise_;
+  if (dt != q.dt || sigma != q.sigma) {
+    const double qt = sigma * sigma;
+    const double dt2 = dt * dt, dt3 = dt2 * dt, it = 1.0 / config_.rate_time_constant_s;
+    q.dt = dt;
+    q.sigma = sigma;
+    q.cc = qt * dt;
+    q.wc = qt * dt2 / 2.0 * it;
+    q.ww = qt * dt3 / 3.0 * it * it;
+    q.pc = qt * dt3 / 6.0 * it;
+    q.pw = qt * dt2 * dt2 / 8.0 * it * it;
+    q.pp = qt * dt3 * dt2 / 20.0 * it * it;
+    q.b = config_.gyro_bias_walk * config_.gyro_bias_walk * dt;
+    q.d = config_.timing_walk * config_.timing_walk * dt;
+    q.e = config_.centripetal_walk * config_.centripetal_walk * dt;
+    q.g = config_.tilt_walk * config_.tilt_walk * dt;
+  }
+  p_[2][2] += q.cc;
+  p_[1][2] += q.wc;
+  p_[1][1] += q.ww;
+  p_[0][2] += q.pc;
+  p_[0][1] += q.pw;
+  p_[0][0] += q.pp;
   p_[2][1] = p_[1][2];
   p_[2][0] = p_[0][2];
   p_[1][0] = p_[0][1];
-  p_[kB][kB] += config_.gyro_bias_walk * config_.gyro_bias_walk * dt;
-  p_[kD][kD] += config_.timing_walk * config_.timing_walk * dt;
-  p_[kE][kE] += config_.centripetal_walk * config_.centripetal_walk * dt;
-  p_[kGc][kGc] += config_.tilt_walk * config_.tilt_walk * dt;
-  p_[kGs][kGs] += config_.tilt_walk * config_.tilt_walk * dt;
+  p_[kB][kB] += q.b;
+  p_[kD][kD] += q.d;
+  p_[kE][kE] += q.e;
+  p_[kGc][kGc] += q.g;
+  p_[kGs][kGs] += q.g;
 }
 
 double QuadratureTracker::update(double innovation, const Row& h, double r, double* variance) {
@@ -498,10 +527,8 @@ RateOutput QuadratureTracker::tick(std::int64_t t_ns) {
     return out;
   }
   // Extrapolate to the tick (the prediction step on a copy; the filter is not touched).
-  const double dt = t - t_;
-  const double tau = config_.rate_time_constant_s;
-  const double beta = std::exp(-dt / tau);
-  const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
+  const Response& f = response(tick_response_, t - t_);
+  const double f01 = f.f01, f02 = f.f02, f11 = f.f11, f12 = f.f12;
   const double psi = x_[kPsi] + f01 * x_[kW] + f02 * x_[kC];
   const double w = f11 * x_[kW] + f12 * x_[kC];
   const double var_psi = p_[0][0] + f01 * f01 * p_[1][1] + f02 * f02 * p_[2][2] + 2 * f01 * p_[0][1] +

@@ -121,6 +121,18 @@ class QuadratureTracker final : public Estimator {
   void add_screened(const ImuInput& s) override;
 
  private:
+  // The rate's first-order response over dt: F's non-trivial entries (psi and w rows); kept for
+  // the last dt (almost always the IMU period, or the same offset of the ticks), exp being the
+  // costliest part of a prediction.
+  struct Response {
+    double dt = -1.0, f01 = 0, f02 = 0, f11 = 1, f12 = 0;
+  };
+  const Response& response(Response& cache, double dt) const;
+  // Process noise over dt at the target walk sigma (kept likewise).
+  struct Noise {
+    double dt = -1.0, sigma = -1.0;
+    double pp = 0, pw = 0, pc = 0, ww = 0, wc = 0, cc = 0, b = 0, d = 0, e = 0, g = 0;
+  };
   void predict(double dt);
   // A measurement row: at most four non-zero entries (every measurement here has 3 or 4), in
   // increasing state order.
@@ -170,6 +182,8 @@ class QuadratureTracker final : public Estimator {
   double applied_offset_ = 0;       // timing offset applied to every magnetometer sample, s
   bool correct_timing_ = false;     // updates may correct d
 
+  Response predict_response_, tick_response_;
+  Noise noise_;
   bool running_ = false;
   State state_ = State::Initialising;
   double x_[kN] = {};
