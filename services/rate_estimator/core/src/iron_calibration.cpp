@@ -65,11 +65,18 @@ void IronCalibration::add(double mx, double my) {
 void IronCalibration::accumulate(double mx, double my) {
   const double x = (mx - ref_x_) / scale_, y = (my - ref_y_) / scale_;
   const double v[5] = {x * x, x * y, y * y, x, y};
-  const double lambda = lambda_;  // (a local: the stores below cannot change it)
-  for (int i = 0; i < 5; ++i) {
-    r_[i] = lambda * r_[i] + v[i];
-    for (int j = i; j < 5; ++j) m_[i][j] = lambda * m_[i][j] + v[i] * v[j];
-  }
+  // The new terms in the order of sums_, then every sum decays and takes its term (fixed-size
+  // vectors: a few vector instructions).
+  using Sums = Eigen::Matrix<double, kSums, 1>;
+  Sums term;
+  term << v[0] * v[0], v[0] * v[1], v[0] * v[2], v[0] * v[3], v[0] * v[4],  //
+      v[1] * v[1], v[1] * v[2], v[1] * v[3], v[1] * v[4],                   //
+      v[2] * v[2], v[2] * v[3], v[2] * v[4],                                //
+      v[3] * v[3], v[3] * v[4],                                             //
+      v[4] * v[4],                                                          //
+      v[0], v[1], v[2], v[3], v[4];
+  Eigen::Map<Sums> sums(sums_);
+  sums = lambda_ * sums + term;
 }
 
 std::size_t IronCalibration::covered_bins(double cx, double cy) const {
@@ -94,14 +101,12 @@ bool IronCalibration::first_fit() {
   for (std::size_t i = 0; i < buf_n_; ++i) ss += std::pow(buf_x_[i] - ref_x_, 2) + std::pow(buf_y_[i] - ref_y_, 2);
   scale_ = std::sqrt(ss / n);
   if (scale_ < 0.01) return false;  // gauss: the samples do not trace a circle
-  for (auto& row : m_)
-    for (auto& v : row) v = 0;
-  for (auto& v : r_) v = 0;
+  for (auto& v : sums_) v = 0;
   const double keep = lambda_;
   lambda_ = 1.0;
   for (std::size_t i = 0; i < buf_n_; ++i) accumulate(buf_x_[i], buf_y_[i]);
   lambda_ = keep;
-  if (!solve_conic(m_, r_)) return false;
+  if (!solve_conic()) return false;
   if (covered_bins(cx_, cy_) < static_cast<std::size_t>(std::ceil(config_.min_coverage * config_.coverage_bins))) {
     valid_ = false;
     return false;
@@ -123,9 +128,7 @@ bool IronCalibration::first_fit() {
   ref_x_ = cx_;
   ref_y_ = cy_;
   scale_ = radius_;
-  for (auto& row : m_)
-    for (auto& v : row) v = 0;
-  for (auto& v : r_) v = 0;
+  for (auto& v : sums_) v = 0;
   lambda_ = 1.0;
   for (std::size_t i = 0; i < buf_n_; ++i) {
     accumulate(buf_x_[i], buf_y_[i]);
@@ -151,16 +154,16 @@ bool IronCalibration::solve() {
     if (s != 0 && samples_ - s <= recent) ++covered;
   }
   if (covered < config_.min_coverage * config_.coverage_bins) return false;
-  return solve_conic(m_, r_);
+  return solve_conic();
 }
 
-bool IronCalibration::solve_conic(const double m_in[5][5], const double r_in[5]) {
+bool IronCalibration::solve_conic() {
   Eigen::Matrix<double, 5, 5> m;
   Eigen::Matrix<double, 5, 1> r;
-  for (int i = 0; i < 5; ++i) {
-    r(i) = r_in[i];
-    for (int j = i; j < 5; ++j) m(i, j) = m(j, i) = m_in[i][j];
-  }
+  int n = 0;
+  for (int i = 0; i < 5; ++i)
+    for (int j = i; j < 5; ++j, ++n) m(i, j) = m(j, i) = sums_[n];
+  for (int i = 0; i < 5; ++i) r(i) = sums_[n++];
   const Eigen::Matrix<double, 5, 1> p = m.ldlt().solve(r);
   if (!p.allFinite()) return false;
   const double a = p(0), b = p(1) / 2, c = p(2), d = p(3), e = p(4);

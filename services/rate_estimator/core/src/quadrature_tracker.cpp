@@ -28,13 +28,18 @@ QuadratureTracker::QuadratureTracker(const QuadratureTrackerConfig& config)
       timing_(config.timing),
       centripetal_(config.centripetal),
       calib_(config.timing_calibration) {
-  // The timing calibrator re-computes phases of stored readings with the current iron fit.
-  unit_of_ = [this](double mx, double my, double& ux, double& uy) {
-    if (!iron_.valid()) return false;
-    iron_.apply(mx, my, ux, uy);
-    return true;
-  };
   reset();
+}
+
+TimingCalibrator::UnitOf QuadratureTracker::unit_of() const {
+  // The timing calibrator re-computes phases of stored readings with the current iron fit.
+  TimingCalibrator::UnitOf u;
+  u.valid = iron_.valid();
+  u.cx = iron_.centre_x();
+  u.cy = iron_.centre_y();
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) u.w[i][j] = iron_.matrix(i, j);
+  return u;
 }
 
 void QuadratureTracker::reset() {
@@ -42,7 +47,7 @@ void QuadratureTracker::reset() {
   timing_.reset();
   centripetal_.reset();
   calib_.reset();
-  next_refresh_fits_ = 16;
+  next_refresh_fits_ = kFirstRefreshFits;
   applied_offset_ = 0;
   north_.reset();
   have_t0_ = false;
@@ -307,11 +312,14 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   timing_generation_ = timing_.generation();
   // The timing offset measured against the gyro (timing_calibrator.hpp, fed in add_screened) is
   // applied to every sample; d is what remains unknown of it, with the calibrator's variance.
-  // As the iron calibration matures (fits 16, 32, 64, ..., then every 1024), earlier runs are
-  // re-evaluated with it.
+  // Once the iron calibration has matured (kFirstRefreshFits: a memory's worth of samples, 1500 at
+  // 16 per fit), and every kRefreshFits fits after, earlier runs are re-evaluated with it. (The fit
+  // of each run carries the heading harmonics that a change of the iron fit makes, to first order;
+  // re-evaluating at fits 16, 32, 64, ... as before changed no accuracy figure and cost a sixth of
+  // the estimator's time.)
   if (iron_.fits() >= next_refresh_fits_) {
-    calib_.refresh(unit_of_);
-    next_refresh_fits_ = next_refresh_fits_ < 1024 ? 2 * next_refresh_fits_ : next_refresh_fits_ + 1024;
+    calib_.refresh(unit_of());
+    next_refresh_fits_ += kRefreshFits;
   }
   const double prior = (when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0) +
                        config_.mag_latency_sd_s * config_.mag_latency_sd_s;
@@ -392,7 +400,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   // The timing calibrator runs on its own whenever the gyro is trusted, from the first sample:
   // a spin-up is its best input (the rate changes most), and it comes before the filter locks.
   // It keeps the raw readings, so the iron fit need not exist yet.
-  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh, unit_of_);
+  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh, unit_of());
   if (running_ && usable && s.gyro_fresh) update_gyro(t, std::min(interval, 0.1));
   if (running_ && config_.use_centripetal && s.accel_fresh && centripetal_.valid()) {
     const double lim = 0.98 * config_.accel_range_m_s2;
@@ -402,7 +410,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   if (!s.mag_fresh) return;
   if (usable && s.gyro_fresh) {
     calib_.on_mag(t, when.age_s + gyro_lead(), s.mag_x, s.mag_y, gyro_ + (have_bias_ ? x_[kB] : 0.0), when.range_s,
-                  when.shift_s, unit_of_);
+                  when.shift_s, unit_of());
   }
   if (running_ && t - last_mag_t_ > config_.gap_s) lose("mag_gap");
   last_mag_t_ = t;

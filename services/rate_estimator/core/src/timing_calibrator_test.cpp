@@ -12,11 +12,7 @@ using flydar::rate::TimingCalibrator;
 
 namespace {
 // An undistorted magnetometer: the reading (cos psi, -sin psi) is on the unit circle, phase psi.
-const TimingCalibrator::UnitOf kIdentity = [](double mx, double my, double& ux, double& uy) {
-  ux = mx;
-  uy = my;
-  return true;
-};
+const TimingCalibrator::UnitOf kIdentity{};
 
 // Rate steps 3 -> 5 Hz (first order, tau 0.4 s); gyro at 200 Hz (mean over each interval, with a
 // bias); magnetometer phase at the true instant, the model believing it `error_s` later. From

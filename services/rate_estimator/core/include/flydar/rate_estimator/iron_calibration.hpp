@@ -44,6 +44,7 @@ class IronCalibration {
   double centre_x() const { return cx_; }
   double centre_y() const { return cy_; }
   double radius() const { return radius_; }
+  double matrix(int i, int j) const { return w_[i][j]; }  // W of apply(): u = W (m - centre)
   std::uint64_t fits() const { return fits_; }
   std::uint64_t samples() const { return samples_; }
   // The coverage bin of a direction: floor(atan2(dy, dx) in [0, 2 pi) / (2 pi) * coverage_bins),
@@ -53,7 +54,7 @@ class IronCalibration {
 
  private:
   bool solve();
-  bool solve_conic(const double m[5][5], const double r[5]);
+  bool solve_conic();  // from sums_
   void accumulate(double mx, double my);
   void update_coverage(double mx, double my);
   bool first_fit();
@@ -65,8 +66,9 @@ class IronCalibration {
   static constexpr std::size_t kBuffer = 512;
   std::array<double, kBuffer> buf_x_{}, buf_y_{};
   std::size_t buf_n_ = 0, buf_head_ = 0;
-  double m_[5][5] = {};  // sum of v v^T
-  double r_[5] = {};     // sum of v
+  // The decaying sums of v v^T (its upper triangle row by row, 15) and of v (5), v = (x^2, xy, y^2, x, y).
+  static constexpr int kSums = 20;
+  double sums_[kSums] = {};
   double lambda_;
   std::uint64_t samples_ = 0;
   int since_fit_ = 0;

@@ -133,6 +133,7 @@ class QuadratureTracker final : public Estimator {
     double dt = -1.0, sigma = -1.0;
     double pp = 0, pw = 0, pc = 0, ww = 0, wc = 0, cc = 0, b = 0, d = 0, e = 0, g = 0;
   };
+  TimingCalibrator::UnitOf unit_of() const;
   void predict(double dt);
   // A measurement row: at most four non-zero entries (every measurement here has 3 or 4), in
   // increasing state order.
@@ -167,8 +168,8 @@ class QuadratureTracker final : public Estimator {
   MagTiming timing_;
   CentripetalModel centripetal_;
   TimingCalibrator calib_;
-  TimingCalibrator::UnitOf unit_of_;
-  std::uint64_t next_refresh_fits_ = 16;
+  static constexpr std::uint64_t kFirstRefreshFits = 128, kRefreshFits = 1024;
+  std::uint64_t next_refresh_fits_ = kFirstRefreshFits;
   NorthCrossings north_;
 
   bool have_t0_ = false;

@@ -24,7 +24,6 @@
 // (e.g. Furgale, Rehder, Siegwart, "Unified temporal and spatial calibration for multi-sensor
 // systems", IROS 2013), reduced to one axis and one unknown.
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 namespace flydar::rate {
@@ -52,9 +51,21 @@ struct TimingCalibratorConfig {
 
 class TimingCalibrator {
  public:
-  // A raw magnetometer reading mapped onto the unit circle by the current iron calibration (its
-  // phase atan2(-uy, ux) is the heading); false if there is none yet.
-  using UnitOf = std::function<bool(double mx, double my, double& ux, double& uy)>;
+  // The current iron calibration as the affine map of a raw magnetometer reading onto the unit
+  // circle, u = W (m - c) (its phase atan2(-uy, ux) is the heading); false if there is none yet.
+  // A plain value, so that the fits' loops over stored readings inline it.
+  struct UnitOf {
+    bool valid = true;
+    double cx = 0, cy = 0;
+    double w[2][2] = {{1, 0}, {0, 1}};
+    bool operator()(double mx, double my, double& ux, double& uy) const {
+      if (!valid) return false;
+      const double dx = mx - cx, dy = my - cy;
+      ux = w[0][0] * dx + w[0][1] * dy;
+      uy = w[1][0] * dx + w[1][1] * dy;
+      return true;
+    }
+  };
 
   explicit TimingCalibrator(const TimingCalibratorConfig& config = {});
   // Every IMU sample: the gyro (if trusted) integrates the heading; dt since the previous sample;
