@@ -312,8 +312,8 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   timing_generation_ = timing_.generation();
   // The timing offset measured against the gyro (timing_calibrator.hpp, fed in add_screened) is
   // applied to every sample; d is what remains unknown of it, with the calibrator's variance.
-  // Once the iron calibration has matured (kFirstRefreshFits: a memory's worth of samples, 1500 at
-  // 16 per fit), and every kRefreshFits fits after, earlier runs are re-evaluated with it. (The fit
+  // Once the iron calibration has matured (kFirstRefreshFits: more than a memory's worth of samples,
+  // 2048 at 32 per fit), and every kRefreshFits fits after, earlier runs are re-evaluated with it. (The fit
   // of each run carries the heading harmonics that a change of the iron fit makes, to first order;
   // re-evaluating at fits 16, 32, 64, ... as before changed no accuracy figure and cost a sixth of
   // the estimator's time.)
