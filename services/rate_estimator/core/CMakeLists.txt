@@ -14,7 +14,7 @@ flydar_add_library(flydar_rate_synthetic
 
 flydar_add_gtest(rate_estimator_core
   SOURCES src/mag_timing_test.cpp src/quadrature_tracker_test.cpp src/paper_ekf_test.cpp src/iron_calibration_test.cpp
-          src/tick_driver_test.cpp src/timing_calibrator_test.cpp
+          src/tick_driver_test.cpp src/timing_calibrator_test.cpp src/fast_math_test.cpp
   DEPS flydar_rate_estimator_core flydar_rate_synthetic)
 
 # File formats of the offline estimator (MAVLink through the IMU gateway's core, IMU CSV, est.csv).

@@ -9,6 +9,7 @@
 #include "flydar/common/frames.hpp"
 #include "flydar/common/time.hpp"
 #include "angle.hpp"
+#include "fast_math.hpp"
 
 namespace flydar::rate {
 namespace {
@@ -150,15 +151,16 @@ void QuadratureTracker::predict(double dt) {
   p_[kGs][kGs] += q.g;
 }
 
-double QuadratureTracker::update(double innovation, const Row& h, double r, double* variance) {
+template <int N>
+double QuadratureTracker::update(double innovation, const Row<N>& h, double r, double* variance) {
   // Row-wise with fixed-size vectors (each row operation unrolled into a few vector
   // instructions; the rank-1 downdate's rows unrolled at compile time too).
   using Row8 = Eigen::Matrix<double, 1, kN>;
   // v = P h'. P is symmetric, so v is the sum of the rows h selects.
   Row8 v = Row8::Zero();
-  for (int k = 0; k < h.n; ++k) v.noalias() += h.value[k] * Eigen::Map<const Row8>(p_[h.index[k]]);
+  for (int k = 0; k < N; ++k) v.noalias() += h.value[k] * Eigen::Map<const Row8>(p_[h.index[k]]);
   double s = r;
-  for (int k = 0; k < h.n; ++k) s += h.value[k] * v[h.index[k]];
+  for (int k = 0; k < N; ++k) s += h.value[k] * v[h.index[k]];
   if (variance) *variance = s;
   if (!(s > 0) || !std::isfinite(innovation)) {
     count_event("numerical");
@@ -247,7 +249,7 @@ void QuadratureTracker::update_gyro(double t, double interval) {
   // PX4 reports the gyro averaged over the IMU interval: the rate at the centre of the window,
   // w(t - a) = w - a (c - w) / tau (a = gyro_lag()).
   const double k = gyro_lag(interval) / config_.rate_time_constant_s;
-  const Row h = Row()(kW, 1 + k)(kC, -k)(kB, -1);
+  const Row<3> h{{kW, kC, kB}, {1 + k, -k, -1.0}};
   const double r = config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
   const double innovation = gyro_ - ((1 + k) * x_[kW] - k * x_[kC] - x_[kB]);
   double nis = update(innovation, h, r);
@@ -270,10 +272,11 @@ void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
   const double z = centripetal_.project(s.accel_x, s.accel_y);
   const double r = centripetal_.radius_m();
   const double w = x_[kW];
-  const double cp = std::cos(x_[kPsi]), sp = std::sin(x_[kPsi]);
+  double sp = 0, cp = 0;
+  sincos_fast(x_[kPsi], sp, cp);
   // (Not differentiated in psi: the gravity terms are unknown, they must not steer the heading.)
   const double h_w = 2.0 * r * w;
-  const Row h = Row()(kW, h_w)(kE, 1.0)(kGc, cp)(kGs, sp);
+  const Row<4> h{{kW, kE, kGc, kGs}, {h_w, 1.0, cp, sp}};
   const double innovation = z - (r * w * w + x_[kE] + x_[kGc] * cp + x_[kGs] * sp);
   const double noise = accel_noise_m_s2();
   double var = 0;  // innovation variance h P h' + r
@@ -344,7 +347,7 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   const double w = x_[kW];
   // psi(t - lag) = psi - w lag + (dw/dt) lag^2 / 2, dw/dt = (c - w) / tau.
   const double k = 0.5 * lag * lag / config_.rate_time_constant_s;
-  const Row h = Row()(kPsi, 1.0)(kW, -lag - k)(kC, k)(kD, -w);
+  const Row<4> h{{kPsi, kW, kC, kD}, {1.0, -lag - k, k, -w}};
   const double predicted = x_[kPsi] - lag * w + k * (x_[kC] - w);
   const double innovation = wrap_pi_fast(phase - predicted);
   const double noise = phase_noise_rad();
@@ -419,7 +422,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   double ux = 0, uy = 0;
   iron_.apply(s.mag_x, s.mag_y, ux, uy);
   const double radial = std::sqrt(ux * ux + uy * uy) - 1.0;  // (near 1: no overflow for hypot to avoid)
-  const double phase = std::atan2(-uy, ux);
+  const double phase = atan2_fast(-uy, ux);
   if (!running_) {
     acquire(t, phase, when.age_s, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);
     return;

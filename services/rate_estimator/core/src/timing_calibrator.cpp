@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "angle.hpp"
+#include "fast_math.hpp"
 
 namespace flydar::rate {
 
@@ -122,7 +123,7 @@ bool fit_run(std::size_t n, const At& at, const TimingCalibrator::UnitOf& unit_o
     const auto& s = at(i);
     double ux = 0, uy = 0;
     if (!unit_of(s.mx, s.my, ux, uy)) continue;
-    const double phase = std::atan2(-uy, ux);
+    const double phase = atan2_fast(-uy, ux);
     // Against the model of the run's last sample: where the model moved the instants d later since
     // this sample was taken, its instant is d later too, where the gyro heading was w d further on
     // (the same re-referencing as the closed runs' shift_at in combine()).

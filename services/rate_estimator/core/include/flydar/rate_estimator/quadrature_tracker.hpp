@@ -135,23 +135,18 @@ class QuadratureTracker final : public Estimator {
   };
   TimingCalibrator::UnitOf unit_of() const;
   void predict(double dt);
-  // A measurement row: at most four non-zero entries (every measurement here has 3 or 4), in
-  // increasing state order.
+  // A measurement row: its N non-zero entries (every measurement here has 3 or 4), in increasing
+  // state order; N fixed at compile time, so that the update's loops over them unroll.
+  template <int N>
   struct Row {
-    int n = 0;
-    int index[4] = {};
-    double value[4] = {};
-    Row& operator()(int i, double v) {
-      index[n] = i;
-      value[n] = v;
-      ++n;
-      return *this;
-    }
+    int index[N];
+    double value[N];
   };
   // Scalar update: innovation z - h(x), measurement row h, variance r; the timing offset is not
   // corrected unless correct_timing_. Returns the NIS (and, if asked, the innovation variance
   // h P h' + r before the update); beyond the gate nothing changes.
-  double update(double innovation, const Row& h, double r, double* variance = nullptr);
+  template <int N>
+  double update(double innovation, const Row<N>& h, double r, double* variance = nullptr);
   void acquire(double t, double phase, double age, double age_var);
   void lose(const char* why);
   bool gyro_usable(const ImuInput& s);
