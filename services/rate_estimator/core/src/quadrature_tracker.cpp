@@ -177,7 +177,9 @@ double QuadratureTracker::update(double innovation, const Row<N>& h, double r, d
   Eigen::Map<Row8>(x_) += v * (innovation / s);
   if (consider) x_[kD] = d;
   const double p_dd = p_[kD][kD];
-  const Row8 a = v / std::sqrt(s);  // P -= a a': a_i a_j = a_j a_i, P stays exactly symmetric
+  // P -= a a': a_i a_j = a_j a_i, P stays exactly symmetric. (One division, not eight: the
+  // downdate would wait for them.)
+  const Row8 a = v * (1.0 / std::sqrt(s));
   for_each_index<kN>([&](auto i) { Eigen::Map<Row8>(p_[i()]) -= a[i()] * a; });
   if (consider) p_[kD][kD] = p_dd;
   return nis;
