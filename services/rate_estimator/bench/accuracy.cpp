@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   app.add_flag("--synthetic", synthetic, "synthetic look-alikes instead of the simulator");
   app.add_option("--seeds", seeds, "runs per scenario (different seeds); medians are printed")->capture_default_str();
   int first_seed = 1;
-  app.add_option("--first-seed", first_seed, "seeds first-seed .. first-seed + seeds - 1")->capture_default_str();
+  app.add_option("--first-seed", first_seed, "seeds first-seed .. first-seed + seeds - 1; the sweep runs on first-seed")->capture_default_str();
   app.add_option("--write", write_dir, "write the inputs, truth and estimates for flydar-eval-rate here");
   app.add_flag("--no-sweep", no_sweep, "skip the magnetometer rate/noise sweep");
   std::string config_path, only;
@@ -211,13 +211,14 @@ int main(int argc, char** argv) {
               " like-for-like row.\n");
 
   if (no_sweep) return 0;
-  std::printf("\n## Magnetometer rate and noise sweep (rig, seed 1)\n\n");
+  std::printf("\n## Magnetometer rate and noise sweep (rig, seed %d)\n\n", first_seed);
   std::printf("Each cell: RMS rate error in Hz (fraction of the scored time spent tracking). NaN: never tracked.\n\n");
   std::printf("| mag rate (Hz) | noise (mG) | paper | own | own, no accel | own heading RMS (deg) | own steady std (Hz) |"
               " own, no accel steady std (Hz) | CRB 1 s, 2 axes (Hz) |\n|---|---|---|---|---|---|---|---|---|\n");
   for (double hz : {50.0, 100.0, 150.0}) {
     for (double k : {1.0, 3.0, 10.0, 30.0, 100.0}) {
       bench::ScenarioOptions so;
+      so.seed = static_cast<std::uint64_t>(first_seed);
       so.mag_hz = hz;
       so.noise_scale = k;
       so.synthetic = synthetic;

@@ -317,14 +317,14 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   timing_generation_ = timing_.generation();
   // The timing offset measured against the gyro (timing_calibrator.hpp, fed in add_screened) is
   // applied to every sample; d is what remains unknown of it, with the calibrator's variance.
-  // Once the iron calibration has matured (kFirstRefreshFits: more than a memory's worth of samples,
-  // 2048 at 32 per fit), and every kRefreshFits fits after, earlier runs are re-evaluated with it. (The fit
-  // of each run carries the heading harmonics that a change of the iron fit makes, to first order;
-  // re-evaluating at fits 16, 32, 64, ... as before changed no accuracy figure and cost a sixth of
-  // the estimator's time.)
+  // As the iron calibration matures (fits 16, 32, 64, 128, then every 1024), earlier runs are
+  // re-evaluated with it. (Doubling up to 1024 fits, as before, cost a sixth of the estimator's
+  // time in the rig's two minutes for no accuracy figure: the late ones re-fit long runs whose
+  // harmonics already absorb what a better iron fit changes. Starting at 128 instead made the
+  // heading with a 150 Hz magnetometer worse: the early ones matter.)
   if (iron_.fits() >= next_refresh_fits_) {
     calib_.refresh(unit_of());
-    next_refresh_fits_ += kRefreshFits;
+    next_refresh_fits_ = next_refresh_fits_ < kLastDoublingFits ? 2 * next_refresh_fits_ : next_refresh_fits_ + kRefreshFits;
   }
   const double prior = (when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0) +
                        config_.mag_latency_sd_s * config_.mag_latency_sd_s;

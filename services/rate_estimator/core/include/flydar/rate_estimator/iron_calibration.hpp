@@ -24,7 +24,7 @@ namespace flydar::rate {
 
 struct IronCalibrationConfig {
   double memory_samples = 1500.0;  // forgetting time constant, in magnetometer samples
-  int refit_every = 32;            // samples between solves (16 before: no accuracy figure better, twice the cost)
+  int refit_every = 16;            // samples between solves
   int min_samples = 32;            // before the first fit
   int coverage_bins = 16;          // angular bins around the ellipse...
   double min_coverage = 0.8;       // ...of which this fraction must hold recent samples

@@ -163,7 +163,7 @@ class QuadratureTracker final : public Estimator {
   MagTiming timing_;
   CentripetalModel centripetal_;
   TimingCalibrator calib_;
-  static constexpr std::uint64_t kFirstRefreshFits = 64, kRefreshFits = 512;
+  static constexpr std::uint64_t kFirstRefreshFits = 16, kLastDoublingFits = 128, kRefreshFits = 1024;
   std::uint64_t next_refresh_fits_ = kFirstRefreshFits;
   NorthCrossings north_;
 
