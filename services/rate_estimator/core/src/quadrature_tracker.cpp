@@ -540,8 +540,11 @@ RateOutput QuadratureTracker::tick(std::int64_t t_ns) {
     return out;
   }
   // Extrapolate to the tick (the prediction step on a copy; the filter is not touched).
-  const Response& f = response(tick_response_, t - t_);
-  const double f01 = f.f01, f02 = f.f02, f11 = f.f11, f12 = f.f12;
+  // (Not through the prediction's cache: a tick's offset from the last sample is rarely the same twice.)
+  const double dt = t - t_;
+  const double tau = config_.rate_time_constant_s;
+  const double beta = std::exp(-dt / tau);
+  const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
   const double psi = x_[kPsi] + f01 * x_[kW] + f02 * x_[kC];
   const double w = f11 * x_[kW] + f12 * x_[kC];
   const double var_psi = p_[0][0] + f01 * f01 * p_[1][1] + f02 * f02 * p_[2][2] + 2 * f01 * p_[0][1] +

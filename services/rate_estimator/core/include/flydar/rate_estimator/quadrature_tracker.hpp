@@ -122,8 +122,7 @@ class QuadratureTracker final : public Estimator {
 
  private:
   // The rate's first-order response over dt: F's non-trivial entries (psi and w rows); kept for
-  // the last dt (almost always the IMU period, or the same offset of the ticks), exp being the
-  // costliest part of a prediction.
+  // the last dt (often the IMU period again), exp being the costliest part of a prediction.
   struct Response {
     double dt = -1.0, f01 = 0, f02 = 0, f11 = 1, f12 = 0;
   };
@@ -178,7 +177,7 @@ class QuadratureTracker final : public Estimator {
   double applied_offset_ = 0;       // timing offset applied to every magnetometer sample, s
   bool correct_timing_ = false;     // updates may correct d
 
-  Response predict_response_, tick_response_;
+  Response predict_response_;
   Noise noise_;
   bool running_ = false;
   State state_ = State::Initialising;
