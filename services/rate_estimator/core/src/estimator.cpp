@@ -20,26 +20,32 @@ bool Estimator::add(const ImuInput& in) {
       return false;
     }
   }
-  ImuInput s = in;
-  if (s.mag_fresh) {
-    if (!std::isfinite(s.mag_x) || !std::isfinite(s.mag_y) || !std::isfinite(s.mag_z)) {
+  bool mag_rejected = false;
+  if (in.mag_fresh) {
+    if (!std::isfinite(in.mag_x) || !std::isfinite(in.mag_y) || !std::isfinite(in.mag_z)) {
       count_rejection("mag_non_finite");
-      s.mag_fresh = false;
-    } else if (have_mag_ && s.mag_x == last_mag_[0] && s.mag_y == last_mag_[1] && s.mag_z == last_mag_[2]) {
+      mag_rejected = true;
+    } else if (have_mag_ && in.mag_x == last_mag_[0] && in.mag_y == last_mag_[1] && in.mag_z == last_mag_[2]) {
       // Flagged new but bit-identical: a stuck sensor (real readings always carry noise).
       count_rejection("mag_repeated");
-      s.mag_fresh = false;
+      mag_rejected = true;
     } else {
-      last_mag_[0] = s.mag_x;
-      last_mag_[1] = s.mag_y;
-      last_mag_[2] = s.mag_z;
+      last_mag_[0] = in.mag_x;
+      last_mag_[1] = in.mag_y;
+      last_mag_[2] = in.mag_z;
       have_mag_ = true;
     }
   }
   have_last_ = true;
-  last_t_ns_ = s.t_ns;
+  last_t_ns_ = in.t_ns;
   ++accepted_;
-  add_screened(s);
+  if (mag_rejected) {
+    ImuInput s = in;  // the gyro and accelerometer still count
+    s.mag_fresh = false;
+    add_screened(s);
+  } else {
+    add_screened(in);  // (no copy on the usual path)
+  }
   return true;
 }
 
