@@ -3,15 +3,24 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "flydar/common/frames.hpp"
 #include "flydar/common/time.hpp"
 #include "angle.hpp"
+#include "fast_math.hpp"
 
 namespace flydar::rate {
 namespace {
 enum : int { kPsi = 0, kW = 1, kC = 2, kB = 3, kD = 4, kE = 5, kGc = 6, kGs = 7 };
+
+// f(std::integral_constant<int, i>) for i = 0..N-1, unrolled at compile time.
+template <int N, class F>
+inline void for_each_index(F&& f) {
+  [&]<int... I>(std::integer_sequence<int, I...>) { (f(std::integral_constant<int, I>{}), ...); }
+  (std::make_integer_sequence<int, N>{});
+}
 }
 
 QuadratureTracker::QuadratureTracker(const QuadratureTrackerConfig& config)
@@ -20,13 +29,18 @@ QuadratureTracker::QuadratureTracker(const QuadratureTrackerConfig& config)
       timing_(config.timing),
       centripetal_(config.centripetal),
       calib_(config.timing_calibration) {
-  // The timing calibrator re-computes phases of stored readings with the current iron fit.
-  unit_of_ = [this](double mx, double my, double& ux, double& uy) {
-    if (!iron_.valid()) return false;
-    iron_.apply(mx, my, ux, uy);
-    return true;
-  };
   reset();
+}
+
+TimingCalibrator::UnitOf QuadratureTracker::unit_of() const {
+  // The timing calibrator re-computes phases of stored readings with the current iron fit.
+  TimingCalibrator::UnitOf u;
+  u.valid = iron_.valid();
+  u.cx = iron_.centre_x();
+  u.cy = iron_.centre_y();
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) u.w[i][j] = iron_.matrix(i, j);
+  return u;
 }
 
 void QuadratureTracker::reset() {
@@ -34,7 +48,7 @@ void QuadratureTracker::reset() {
   timing_.reset();
   centripetal_.reset();
   calib_.reset();
-  next_refresh_fits_ = 16;
+  next_refresh_fits_ = kFirstRefreshFits;
   applied_offset_ = 0;
   north_.reset();
   have_t0_ = false;
@@ -61,12 +75,24 @@ double QuadratureTracker::accel_noise_m_s2() const {
   return std::sqrt(std::max(accel_var_, config_.accel_noise_m_s2 * config_.accel_noise_m_s2));
 }
 
+const QuadratureTracker::Response& QuadratureTracker::response(Response& cache, double dt) const {
+  if (dt != cache.dt) {
+    // First-order rate response towards the target c:  w(t+dt) = c + (w - c) beta.
+    const double tau = config_.rate_time_constant_s;
+    const double beta = std::exp(-dt / tau);
+    cache.dt = dt;
+    cache.f01 = tau * (1.0 - beta);
+    cache.f02 = dt - cache.f01;
+    cache.f11 = beta;
+    cache.f12 = 1.0 - beta;
+  }
+  return cache;
+}
+
 void QuadratureTracker::predict(double dt) {
   if (dt <= 0) return;
-  // First-order rate response towards the target c:  w(t+dt) = c + (w - c) beta.
-  const double tau = config_.rate_time_constant_s;
-  const double beta = std::exp(-dt / tau);
-  const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
+  const Response& f = response(predict_response_, dt);
+  const double f01 = f.f01, f02 = f.f02, f11 = f.f11, f12 = f.f12;
   x_[kPsi] = wrap_2pi_fast(x_[kPsi] + f01 * x_[kW] + f02 * x_[kC]);  // kept in [0, 2 pi)
   x_[kW] = f11 * x_[kW] + f12 * x_[kC];
   // P = F P F' + Q; F is the identity except rows psi and w. Rows 0 and 1 of F P (vectors); of
@@ -83,40 +109,58 @@ void QuadratureTracker::predict(double dt) {
   p_[0][1] = f11 * r0[1] + f12 * r0[2];
   p_[1][0] = r1[0] + f01 * r1[1] + f02 * r1[2];
   p_[1][1] = f11 * r1[1] + f12 * r1[2];
-  for (int i = 2; i < kN; ++i) {
+  for_each_index<kN - 2>([&](auto j) {
+    constexpr int i = j() + 2;
     p_[i][0] = r0[i];
     p_[i][1] = r1[i];
-  }
+  });
   // The target walks (a Wiener process of intensity sigma^2); through the first-order response
-  // it reaches w and psi as its first and second integrals / tau (dt << tau).
+  // it reaches w and psi as its first and second integrals / tau (dt << tau). Like the response,
+  // the noise is kept for the last dt and intensity.
   const double sigma = t_ < manoeuvre_until_ ? config_.target_walk_manoeuvre : config_.target_walk;
-  const double q = sigma * sigma;
-  const double dt2 = dt * dt, dt3 = dt2 * dt, it = 1.0 / tau;
-  p_[2][2] += q * dt;
-  p_[1][2] += q * dt2 / 2.0 * it;
-  p_[1][1] += q * dt3 / 3.0 * it * it;
-  p_[0][2] += q * dt3 / 6.0 * it;
-  p_[0][1] += q * dt2 * dt2 / 8.0 * it * it;
-  p_[0][0] += q * dt3 * dt2 / 20.0 * it * it;
+  Noise& q = noise_;
+  if (dt != q.dt || sigma != q.sigma) {
+    const double qt = sigma * sigma;
+    const double dt2 = dt * dt, dt3 = dt2 * dt, it = 1.0 / config_.rate_time_constant_s;
+    q.dt = dt;
+    q.sigma = sigma;
+    q.cc = qt * dt;
+    q.wc = qt * dt2 / 2.0 * it;
+    q.ww = qt * dt3 / 3.0 * it * it;
+    q.pc = qt * dt3 / 6.0 * it;
+    q.pw = qt * dt2 * dt2 / 8.0 * it * it;
+    q.pp = qt * dt3 * dt2 / 20.0 * it * it;
+    q.b = config_.gyro_bias_walk * config_.gyro_bias_walk * dt;
+    q.d = config_.timing_walk * config_.timing_walk * dt;
+    q.e = config_.centripetal_walk * config_.centripetal_walk * dt;
+    q.g = config_.tilt_walk * config_.tilt_walk * dt;
+  }
+  p_[2][2] += q.cc;
+  p_[1][2] += q.wc;
+  p_[1][1] += q.ww;
+  p_[0][2] += q.pc;
+  p_[0][1] += q.pw;
+  p_[0][0] += q.pp;
   p_[2][1] = p_[1][2];
   p_[2][0] = p_[0][2];
   p_[1][0] = p_[0][1];
-  p_[kB][kB] += config_.gyro_bias_walk * config_.gyro_bias_walk * dt;
-  p_[kD][kD] += config_.timing_walk * config_.timing_walk * dt;
-  p_[kE][kE] += config_.centripetal_walk * config_.centripetal_walk * dt;
-  p_[kGc][kGc] += config_.tilt_walk * config_.tilt_walk * dt;
-  p_[kGs][kGs] += config_.tilt_walk * config_.tilt_walk * dt;
+  p_[kB][kB] += q.b;
+  p_[kD][kD] += q.d;
+  p_[kE][kE] += q.e;
+  p_[kGc][kGc] += q.g;
+  p_[kGs][kGs] += q.g;
 }
 
-double QuadratureTracker::update(double innovation, const Row& h, double r, double* variance) {
-  // Fixed-size views of the state and its covariance (the arrays stay plain members).
-  using Vec = Eigen::Matrix<double, kN, 1>;
-  Eigen::Map<Eigen::Matrix<double, kN, kN, Eigen::RowMajor>> p(&p_[0][0]);
+template <int N>
+double QuadratureTracker::update(double innovation, const Row<N>& h, double r, double* variance) {
+  // Row-wise with fixed-size vectors (each row operation unrolled into a few vector
+  // instructions; the rank-1 downdate's rows unrolled at compile time too).
+  using Row8 = Eigen::Matrix<double, 1, kN>;
   // v = P h'. P is symmetric, so v is the sum of the rows h selects.
-  Vec v = Vec::Zero();
+  Row8 v = Row8::Zero();
+  for (int k = 0; k < N; ++k) v.noalias() += h.value[k] * Eigen::Map<const Row8>(p_[h.index[k]]);
   double s = r;
-  for (int k = 0; k < h.n; ++k) v.noalias() += h.value[k] * p.row(h.index[k]).transpose();
-  for (int k = 0; k < h.n; ++k) s += h.value[k] * v[h.index[k]];
+  for (int k = 0; k < N; ++k) s += h.value[k] * v[h.index[k]];
   if (variance) *variance = s;
   if (!(s > 0) || !std::isfinite(innovation)) {
     count_event("numerical");
@@ -130,11 +174,13 @@ double QuadratureTracker::update(double innovation, const Row& h, double r, doub
   // that is P' = P - v v' / s everywhere except P_dd, which keeps its value.
   const bool consider = !correct_timing_;
   const double d = x_[kD];
-  Eigen::Map<Vec>(x_) += v * (innovation / s);
+  Eigen::Map<Row8>(x_) += v * (innovation / s);
   if (consider) x_[kD] = d;
   const double p_dd = p_[kD][kD];
-  const Vec a = v / std::sqrt(s);  // P -= a a': a_i a_j = a_j a_i, P stays exactly symmetric
-  p.noalias() -= a * a.transpose();
+  // P -= a a': a_i a_j = a_j a_i, P stays exactly symmetric. (One division, not eight: the
+  // downdate would wait for them.)
+  const Row8 a = v * (1.0 / std::sqrt(s));
+  for_each_index<kN>([&](auto i) { Eigen::Map<Row8>(p_[i()]) -= a[i()] * a; });
   if (consider) p_[kD][kD] = p_dd;
   return nis;
 }
@@ -205,7 +251,7 @@ void QuadratureTracker::update_gyro(double t, double interval) {
   // PX4 reports the gyro averaged over the IMU interval: the rate at the centre of the window,
   // w(t - a) = w - a (c - w) / tau (a = gyro_lag()).
   const double k = gyro_lag(interval) / config_.rate_time_constant_s;
-  const Row h = Row()(kW, 1 + k)(kC, -k)(kB, -1);
+  const Row<3> h{{kW, kC, kB}, {1 + k, -k, -1.0}};
   const double r = config_.gyro_noise_rad_s * config_.gyro_noise_rad_s;
   const double innovation = gyro_ - ((1 + k) * x_[kW] - k * x_[kC] - x_[kB]);
   double nis = update(innovation, h, r);
@@ -228,10 +274,11 @@ void QuadratureTracker::update_centripetal(const ImuInput& s, double t) {
   const double z = centripetal_.project(s.accel_x, s.accel_y);
   const double r = centripetal_.radius_m();
   const double w = x_[kW];
-  const double cp = std::cos(x_[kPsi]), sp = std::sin(x_[kPsi]);
+  double sp = 0, cp = 0;
+  sincos_fast(x_[kPsi], sp, cp);
   // (Not differentiated in psi: the gravity terms are unknown, they must not steer the heading.)
   const double h_w = 2.0 * r * w;
-  const Row h = Row()(kW, h_w)(kE, 1.0)(kGc, cp)(kGs, sp);
+  const Row<4> h{{kW, kE, kGc, kGs}, {h_w, 1.0, cp, sp}};
   const double innovation = z - (r * w * w + x_[kE] + x_[kGc] * cp + x_[kGs] * sp);
   const double noise = accel_noise_m_s2();
   double var = 0;  // innovation variance h P h' + r
@@ -270,11 +317,14 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   timing_generation_ = timing_.generation();
   // The timing offset measured against the gyro (timing_calibrator.hpp, fed in add_screened) is
   // applied to every sample; d is what remains unknown of it, with the calibrator's variance.
-  // As the iron calibration matures (fits 16, 32, 64, ..., then every 1024), earlier runs are
-  // re-evaluated with it.
+  // As the iron calibration matures (fits 16, 32, 64, 128, then every 1024), earlier runs are
+  // re-evaluated with it. (Doubling up to 1024 fits, as before, cost a sixth of the estimator's
+  // time in the rig's two minutes for no accuracy figure: the late ones re-fit long runs whose
+  // harmonics already absorb what a better iron fit changes. Starting at 128 instead made the
+  // heading with a 150 Hz magnetometer worse: the early ones matter.)
   if (iron_.fits() >= next_refresh_fits_) {
-    calib_.refresh(unit_of_);
-    next_refresh_fits_ = next_refresh_fits_ < 1024 ? 2 * next_refresh_fits_ : next_refresh_fits_ + 1024;
+    calib_.refresh(unit_of());
+    next_refresh_fits_ = next_refresh_fits_ < kLastDoublingFits ? 2 * next_refresh_fits_ : next_refresh_fits_ + kRefreshFits;
   }
   const double prior = (when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0) +
                        config_.mag_latency_sd_s * config_.mag_latency_sd_s;
@@ -299,7 +349,7 @@ void QuadratureTracker::update_mag(double t, double phase, const MagTiming::Esti
   const double w = x_[kW];
   // psi(t - lag) = psi - w lag + (dw/dt) lag^2 / 2, dw/dt = (c - w) / tau.
   const double k = 0.5 * lag * lag / config_.rate_time_constant_s;
-  const Row h = Row()(kPsi, 1.0)(kW, -lag - k)(kC, k)(kD, -w);
+  const Row<4> h{{kPsi, kW, kC, kD}, {1.0, -lag - k, k, -w}};
   const double predicted = x_[kPsi] - lag * w + k * (x_[kC] - w);
   const double innovation = wrap_pi_fast(phase - predicted);
   const double noise = phase_noise_rad();
@@ -355,7 +405,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   // The timing calibrator runs on its own whenever the gyro is trusted, from the first sample:
   // a spin-up is its best input (the rate changes most), and it comes before the filter locks.
   // It keeps the raw readings, so the iron fit need not exist yet.
-  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh, unit_of_);
+  calib_.on_gyro(t, interval, gyro_, usable && s.gyro_fresh, unit_of());
   if (running_ && usable && s.gyro_fresh) update_gyro(t, std::min(interval, 0.1));
   if (running_ && config_.use_centripetal && s.accel_fresh && centripetal_.valid()) {
     const double lim = 0.98 * config_.accel_range_m_s2;
@@ -365,7 +415,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   if (!s.mag_fresh) return;
   if (usable && s.gyro_fresh) {
     calib_.on_mag(t, when.age_s + gyro_lead(), s.mag_x, s.mag_y, gyro_ + (have_bias_ ? x_[kB] : 0.0), when.range_s,
-                  when.shift_s, unit_of_);
+                  when.shift_s, unit_of());
   }
   if (running_ && t - last_mag_t_ > config_.gap_s) lose("mag_gap");
   last_mag_t_ = t;
@@ -374,7 +424,7 @@ void QuadratureTracker::add_screened(const ImuInput& s) {
   double ux = 0, uy = 0;
   iron_.apply(s.mag_x, s.mag_y, ux, uy);
   const double radial = std::sqrt(ux * ux + uy * uy) - 1.0;  // (near 1: no overflow for hypot to avoid)
-  const double phase = std::atan2(-uy, ux);
+  const double phase = atan2_fast(-uy, ux);
   if (!running_) {
     acquire(t, phase, when.age_s, when.from_grid ? when.range_s * when.range_s / 12.0 : 0.0);
     return;
@@ -490,6 +540,7 @@ RateOutput QuadratureTracker::tick(std::int64_t t_ns) {
     return out;
   }
   // Extrapolate to the tick (the prediction step on a copy; the filter is not touched).
+  // (Not through the prediction's cache: a tick's offset from the last sample is rarely the same twice.)
   const double dt = t - t_;
   const double tau = config_.rate_time_constant_s;
   const double beta = std::exp(-dt / tau);

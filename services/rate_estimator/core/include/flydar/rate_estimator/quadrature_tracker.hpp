@@ -121,24 +121,31 @@ class QuadratureTracker final : public Estimator {
   void add_screened(const ImuInput& s) override;
 
  private:
+  // The rate's first-order response over dt: F's non-trivial entries (psi and w rows); kept for
+  // the last dt (often the IMU period again), exp being the costliest part of a prediction.
+  struct Response {
+    double dt = -1.0, f01 = 0, f02 = 0, f11 = 1, f12 = 0;
+  };
+  const Response& response(Response& cache, double dt) const;
+  // Process noise over dt at the target walk sigma (kept likewise).
+  struct Noise {
+    double dt = -1.0, sigma = -1.0;
+    double pp = 0, pw = 0, pc = 0, ww = 0, wc = 0, cc = 0, b = 0, d = 0, e = 0, g = 0;
+  };
+  TimingCalibrator::UnitOf unit_of() const;
   void predict(double dt);
-  // A measurement row: at most four non-zero entries (every measurement here has 3 or 4), in
-  // increasing state order.
+  // A measurement row: its N non-zero entries (every measurement here has 3 or 4), in increasing
+  // state order; N fixed at compile time, so that the update's loops over them unroll.
+  template <int N>
   struct Row {
-    int n = 0;
-    int index[4] = {};
-    double value[4] = {};
-    Row& operator()(int i, double v) {
-      index[n] = i;
-      value[n] = v;
-      ++n;
-      return *this;
-    }
+    int index[N];
+    double value[N];
   };
   // Scalar update: innovation z - h(x), measurement row h, variance r; the timing offset is not
   // corrected unless correct_timing_. Returns the NIS (and, if asked, the innovation variance
   // h P h' + r before the update); beyond the gate nothing changes.
-  double update(double innovation, const Row& h, double r, double* variance = nullptr);
+  template <int N>
+  double update(double innovation, const Row<N>& h, double r, double* variance = nullptr);
   void acquire(double t, double phase, double age, double age_var);
   void lose(const char* why);
   bool gyro_usable(const ImuInput& s);
@@ -155,8 +162,8 @@ class QuadratureTracker final : public Estimator {
   MagTiming timing_;
   CentripetalModel centripetal_;
   TimingCalibrator calib_;
-  TimingCalibrator::UnitOf unit_of_;
-  std::uint64_t next_refresh_fits_ = 16;
+  static constexpr std::uint64_t kFirstRefreshFits = 16, kLastDoublingFits = 128, kRefreshFits = 1024;
+  std::uint64_t next_refresh_fits_ = kFirstRefreshFits;
   NorthCrossings north_;
 
   bool have_t0_ = false;
@@ -170,6 +177,8 @@ class QuadratureTracker final : public Estimator {
   double applied_offset_ = 0;       // timing offset applied to every magnetometer sample, s
   bool correct_timing_ = false;     // updates may correct d
 
+  Response predict_response_;
+  Noise noise_;
   bool running_ = false;
   State state_ = State::Initialising;
   double x_[kN] = {};
