@@ -128,7 +128,7 @@ std::vector<Frame> decode(const std::vector<std::uint8_t>& s) {
     std::vector<std::uint8_t> crc_input(s.begin() + static_cast<long>(i) + 1, s.begin() + static_cast<long>(i + header + f.len));
     crc_input.push_back(crc_extra(d));
     const std::uint16_t crc = crc16_mcrf4xx(crc_input);
-    const std::uint16_t got = s.at(i + header + f.len) | (s.at(i + header + f.len + 1) << 8);
+    const auto got = static_cast<std::uint16_t>(s.at(i + header + f.len) | (s.at(i + header + f.len + 1) << 8));
     if (crc != got) throw std::runtime_error("CRC mismatch in message " + std::to_string(f.msgid));
     f.payload.assign(s.begin() + static_cast<long>(i + header), s.begin() + static_cast<long>(i + header + f.len));
     f.payload.resize(static_cast<std::size_t>(payload_length(d, true)), 0);
