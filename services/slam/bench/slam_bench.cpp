@@ -3,7 +3,8 @@
 // so that its wall time, CPU time and peak RSS are its own.
 //
 //   bench-slam [--data DIR] [--datasets intel,aces,...] [--modes off,on] [--config FILE.yaml]
-//              [--out DIR] [--seconds S]
+//              [--out DIR] [--tum-out DIR] [--seconds S]
+//   --tum-out: the trajectories only (no map: peak RSS stays that of the SLAM run itself).
 //   --seconds: only the first S seconds of each log (and the relations inside them), for fast
 //   iteration; the full logs are the benchmark.
 //   DIR: default $FLYDAR_DATA, else ../shared/data/slam-benchmark from the repository root.
@@ -85,7 +86,7 @@ slam::OfflineResult run_excerpt(const std::string& log, slam::Slam& s, double se
 }
 
 void run_child(const Dataset& d, const std::string& dir, bool odometry, const slam::SlamConfig& base,
-               const std::string& out_dir, double seconds, int fd) {
+               const std::string& out_dir, const std::string& tum_dir, double seconds, int fd) {
   slam::SlamConfig config = base;
   config.use_odometry = odometry;
   slam::Slam s(config);
@@ -105,6 +106,7 @@ void run_child(const Dataset& d, const std::string& dir, bool odometry, const sl
     << " matcher_builds " << s.graph().stats().matcher_builds << " graph_mb "
     << static_cast<double>(s.memory_bytes()) / (1024.0 * 1024.0) << "\n";
   std::fprintf(stderr, "%s %s: %s", d.name.c_str(), odometry ? "on" : "off", o.str().c_str());
+  if (!tum_dir.empty()) slam::write_tum(tum_dir + "/" + d.name + (odometry ? "-odom" : "-noodom") + ".tum", r.trajectory);
   if (!out_dir.empty()) {
     const std::string stem = out_dir + "/" + d.name + (odometry ? "-odom" : "-noodom");
     slam::write_tum(stem + ".tum", r.trajectory);
@@ -125,13 +127,14 @@ int main(int argc, char** argv) {
   return cli::guarded_main("bench-slam", [&] {
     CLI::App app{"SLAM benchmark on the Kümmerle et al. 2009 datasets, beside Cartographer"};
     std::string data = default_data_dir(), datasets = "intel,aces,mit-csail,fr079,fr-clinic", modes = "off,on";
-    std::string config_path, out_dir;
+    std::string config_path, out_dir, tum_dir;
     double seconds = 0.0;
     app.add_option("--data", data, "benchmark folder")->capture_default_str();
     app.add_option("--datasets", datasets, "comma-separated names")->capture_default_str();
     app.add_option("--modes", modes, "odometry modes: off, on or off,on")->capture_default_str();
     app.add_option("--config", config_path, "SLAM configuration YAML (default: built-in defaults)");
     app.add_option("--out", out_dir, "folder for trajectories (TUM) and map pictures (PNG)");
+    app.add_option("--tum-out", tum_dir, "folder for the trajectories (TUM) only, no maps");
     app.add_option("--seconds", seconds, "only the first S seconds of each log (0: all)")->check(CLI::NonNegativeNumber);
     if (auto rc = cli::parse(app, argc, argv)) return *rc;
     slam::SlamConfig config;
@@ -141,6 +144,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     if (!out_dir.empty()) fs::create_directories(out_dir);
+    if (!tum_dir.empty()) fs::create_directories(tum_dir);
     std::printf("data: %s\n", data.c_str());
     std::printf("%-18s %-5s %-21s %-21s %-15s %-15s %8s %8s %8s %7s %6s %6s %10s\n", "dataset", "odom", "trans err m (ours)",
                 "trans err m (carto)", "rot deg (ours)", "rot deg (carto)", "ratio", "cpu", "carto", "RSS MB", "loops",
@@ -158,7 +162,7 @@ int main(int argc, char** argv) {
         if (pid == 0) {
           ::close(fds[0]);
           try {
-            run_child(d, data, odom, config, out_dir, seconds, fds[1]);
+            run_child(d, data, odom, config, out_dir, tum_dir, seconds, fds[1]);
           } catch (const std::exception& e) {
             std::fprintf(stderr, "bench-slam: %s: %s\n", d.name.c_str(), e.what());
             std::_Exit(2);
