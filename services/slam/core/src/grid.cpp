@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace flydar::slam {
 namespace {
@@ -51,6 +52,27 @@ ProbabilityGrid::ProbabilityGrid(double resolution_m, const Eigen::Vector2d& cen
   const Eigen::Vector2d corner = center - 0.5 * resolution_m * Eigen::Vector2d(cells, cells);
   origin_ = Eigen::Vector2d(std::floor(corner.x() * inv_resolution_), std::floor(corner.y() * inv_resolution_)) *
             resolution_m;
+}
+
+ProbabilityGrid::ProbabilityGrid(double resolution_m, const Eigen::Vector2d& origin, int width, int height,
+                                 std::vector<std::uint16_t> cells, const Box& known)
+    : resolution_(resolution_m),
+      inv_resolution_(1.0 / resolution_m),
+      origin_(origin),
+      width_(width),
+      height_(height),
+      cells_(std::move(cells)),
+      known_(known) {
+  if (width < 0 || height < 0 || cells_.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
+    throw std::invalid_argument("ProbabilityGrid: cell count does not match width x height");
+  }
+}
+
+void ProbabilityGrid::release() {
+  std::vector<std::uint16_t>().swap(cells_);
+  width_ = 0;
+  height_ = 0;
+  known_ = {};
 }
 
 void ProbabilityGrid::grow_to_include(const Eigen::Vector2f& p, int margin) {

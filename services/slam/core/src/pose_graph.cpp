@@ -31,24 +31,24 @@ bool PoseGraph::sample(GraphSubmap& s) {
   return false;
 }
 
-const FastMatcher& PoseGraph::matcher_of(int si) {
+const LoopGrids& PoseGraph::loop_grids_of(int si) {
   GraphSubmap& gs = submaps_[si];
   gs.last_use = ++use_clock_;
-  if (gs.matcher) return *gs.matcher;
-  gs.matcher = std::make_unique<FastMatcher>(gs.submap->grid, config_.branch_depth);
-  matcher_bytes_ += gs.matcher->memory_bytes();
+  if (gs.loop_grids) return *gs.loop_grids;
+  gs.loop_grids = std::make_unique<LoopGrids>(gs.submap->cells(), config_.branch_depth);
+  matcher_bytes_ += gs.loop_grids->memory_bytes();
   ++stats_.matcher_builds;
   const auto budget = static_cast<std::size_t>(config_.loop_matcher_cache_mb * 1024.0 * 1024.0);
   while (matcher_bytes_ > budget) {
     GraphSubmap* oldest = nullptr;
     for (auto& other : submaps_) {
-      if (other.matcher && &other != &gs && (!oldest || other.last_use < oldest->last_use)) oldest = &other;
+      if (other.loop_grids && &other != &gs && (!oldest || other.last_use < oldest->last_use)) oldest = &other;
     }
     if (!oldest) break;  // only this one: kept even if over budget
-    matcher_bytes_ -= oldest->matcher->memory_bytes();
-    oldest->matcher.reset();
+    matcher_bytes_ -= oldest->loop_grids->memory_bytes();
+    oldest->loop_grids.reset();
   }
-  return *gs.matcher;
+  return *gs.loop_grids;
 }
 
 bool PoseGraph::search(int node_index, int submap_index_) {
@@ -65,14 +65,15 @@ bool PoseGraph::search(int node_index, int submap_index_) {
   fo.angular_window_rad = config_.loop_angular_window_rad;
   fo.min_score = config_.loop_min_score;
   fo.min_angular_step_rad = config_.loop_min_angular_step_rad;
-  const MatchResult coarse = matcher_of(submap_index_).match(guess, node.loop_points, fo);
+  const LoopGrids& grids = loop_grids_of(submap_index_);
+  const MatchResult coarse = grids.matcher.match(guess, node.loop_points, fo);
   if (!coarse.ok) return false;
   RefineOptions ro;
   ro.occupied_weight = 20.0;
   ro.translation_weight = 10.0;
   ro.rotation_weight = 1.0;
   ro.max_iterations = config_.refine_max_iterations;
-  const MatchResult fine = refine_match(gs.submap->grid, coarse.pose, coarse.pose, node.loop_points, ro);
+  const MatchResult fine = refine_match(grids.grid, coarse.pose, coarse.pose, node.loop_points, ro);
   RelativeConstraint c;
   c.kind = RelativeConstraint::Kind::SubmapNode;
   c.a = submap_index_;
@@ -188,7 +189,7 @@ std::size_t PoseGraph::memory_bytes() const {
                                      sizeof(Eigen::Vector2f);
   }
   for (const auto& s : submaps_) {
-    bytes += s.submap->grid.memory_bytes() + (s.matcher ? s.matcher->memory_bytes() : 0);
+    bytes += s.submap->memory_bytes() + (s.loop_grids ? s.loop_grids->memory_bytes() : 0);
   }
   return bytes;
 }

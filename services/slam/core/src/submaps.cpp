@@ -2,6 +2,13 @@
 
 namespace flydar::slam {
 
+void Submap::finish() {
+  grid.crop_to_known();
+  compact = CompactGrid(grid);
+  grid.release();
+  finished = true;
+}
+
 ActiveSubmaps::ActiveSubmaps(double resolution_m, int scans_per_submap, float hit_probability,
                              float miss_probability)
     : resolution_(resolution_m),
@@ -21,8 +28,7 @@ std::shared_ptr<Submap> ActiveSubmaps::insert(const Eigen::Vector2f& origin, con
   std::shared_ptr<Submap> finished;
   if (active_.front()->num_scans >= 2 * scans_per_submap_) {
     finished = active_.front();
-    finished->grid.crop_to_known();
-    finished->finished = true;
+    finished->finish();
     active_.erase(active_.begin());
   }
   return finished;

@@ -98,8 +98,9 @@ struct SlamConfig {
   double loop_translation_weight = 200.0;
   double loop_rotation_weight = 800.0;
   double loop_huber_scale = 50.0;   // Huber loss on loop closures (weighted residual units; 0: none)
-  // Branch-and-bound grids of finished submaps (7 levels of one byte a cell) are built when a search
-  // needs them and kept in a cache of at most this size; the least recently used are dropped first.
+  // Finished submaps keep their grids compressed. A loop-closure search decompresses the grid
+  // (2 bytes a cell) and builds its branch-and-bound grids (7 levels of one byte a cell); both are
+  // kept in a cache of at most this size, the least recently used dropped first.
   double loop_matcher_cache_mb = 80.0;
 
   // ---- pose graph

@@ -24,8 +24,18 @@ std::vector<std::uint16_t> odds_update_table(float p);
 
 class ProbabilityGrid {
  public:
+  // Cells that were ever updated: [min, max] inclusive; empty() if none.
+  struct Box {
+    int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+    bool empty() const { return x1 < x0; }
+  };
+
   // A grid of `cells` x `cells` centred on `center` (m).
   ProbabilityGrid(double resolution_m, const Eigen::Vector2d& center, int cells = 128);
+  // A grid with these cells (row-major, `width` x `height`), lower corner `origin` and known box (as
+  // stored by CompactGrid).
+  ProbabilityGrid(double resolution_m, const Eigen::Vector2d& origin, int width, int height,
+                  std::vector<std::uint16_t> cells, const Box& known);
 
   double resolution() const { return resolution_; }
   const Eigen::Vector2d& origin() const { return origin_; }  // outer corner of cell (0, 0)
@@ -50,16 +60,13 @@ class ProbabilityGrid {
 
   // Grows (by doubling, keeping cells aligned) until p lies inside with `margin` cells to spare.
   void grow_to_include(const Eigen::Vector2f& p, int margin = 2);
-  // Cells that were ever updated: [min, max] inclusive; empty() if none.
-  struct Box {
-    int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
-    bool empty() const { return x1 < x0; }
-  };
   Box known_box() const;
   void note_known(int ix, int iy);
   std::size_t memory_bytes() const { return cells_.capacity() * sizeof(std::uint16_t); }
   // Frees spare capacity and crops the grid to its known cells plus `margin`.
   void crop_to_known(int margin = 2);
+  // Frees the cells: the grid becomes 0 x 0 (unknown everywhere), same resolution and origin.
+  void release();
 
  private:
   double resolution_;

@@ -26,13 +26,22 @@ struct GraphNode {
   PointCloud loop_points;
 };
 
+// What the loop-closure search needs of a finished submap: its grid, decompressed, and the
+// branch-and-bound grids built from it. Cached (pose graph, least recently used first out).
+struct LoopGrids {
+  LoopGrids(ProbabilityGrid g, int depth) : grid(std::move(g)), matcher(grid, depth) {}
+  std::size_t memory_bytes() const { return grid.memory_bytes() + matcher.memory_bytes(); }
+  ProbabilityGrid grid;
+  FastMatcher matcher;
+};
+
 struct GraphSubmap {
   std::shared_ptr<Submap> submap;
   Rigid2 global_pose;  // T_global_submap
   std::vector<int> nodes;  // nodes inserted into it
   int search_pulses = 0;   // loop-closure sampling
   int searches = 0;
-  std::unique_ptr<FastMatcher> matcher;  // branch-and-bound grids, while cached
+  std::unique_ptr<LoopGrids> loop_grids;  // while cached
   std::uint64_t last_use = 0;
 };
 
@@ -40,7 +49,7 @@ struct PoseGraphStats {
   std::uint64_t loop_searches = 0;
   std::uint64_t loop_closures = 0;
   std::uint64_t optimizations = 0;
-  std::uint64_t matcher_builds = 0;  // branch-and-bound grids built (again, after eviction)
+  std::uint64_t matcher_builds = 0;  // loop grids decompressed and built (again, after eviction)
 };
 
 class PoseGraph {
@@ -62,8 +71,8 @@ class PoseGraph {
   int submap_index(const Submap* submap) const;
   bool sample(GraphSubmap& s);
   bool search(int node, int submap);
-  // The branch-and-bound grids of a finished submap, from the bounded cache.
-  const FastMatcher& matcher_of(int submap);
+  // The grid and branch-and-bound grids of a finished submap, from the bounded cache.
+  const LoopGrids& loop_grids_of(int submap);
 
   SlamConfig config_;
   std::vector<GraphNode> nodes_;
