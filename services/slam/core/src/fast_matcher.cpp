@@ -16,32 +16,57 @@ std::uint8_t to_byte(float p, float floor) {
 
 FastMatcher::FastMatcher(const ProbabilityGrid& grid, int depth, float floor, float unknown)
     : resolution_(grid.resolution()), floor_(std::clamp(floor, kMinProbability, kMaxProbability - 0.01f)), origin_(grid.origin()), width_(grid.width()), height_(grid.height()) {
+  // The base level: the box of observed cells when never-observed ones score 0 (a young submap's
+  // grid, grown by doubling, is mostly unobserved), else the whole grid.
+  const std::uint8_t unknown_byte = to_byte(unknown, floor_);
+  int x0 = 0, y0 = 0, x1 = width_ - 1, y1 = height_ - 1;
+  if (unknown_byte == 0) {
+    x0 = width_, y0 = height_, x1 = -1, y1 = -1;
+    for (int y = 0; y < height_; ++y) {
+      const std::uint16_t* row = grid.values().data() + grid.index(0, y);
+      for (int x = 0; x < width_; ++x) {
+        if (row[x] == kUnknownValue) continue;
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+        y0 = std::min(y0, y);
+        y1 = std::max(y1, y);
+      }
+    }
+    if (x1 < x0) x0 = y0 = 0, x1 = y1 = -1;  // nothing observed: empty levels score 0 everywhere
+  }
   Level base;
-  base.width = width_;
-  base.height = height_;
-  base.cells.resize(static_cast<std::size_t>(width_) * height_);
-  for (std::size_t i = 0; i < base.cells.size(); ++i) {
-    const std::uint16_t v = grid.values()[i];
-    base.cells[i] = to_byte(v == kUnknownValue ? unknown : value_to_probability(v), floor_);
+  base.offset_x = -x0;
+  base.offset_y = -y0;
+  base.width = x1 - x0 + 1;
+  base.height = y1 - y0 + 1;
+  base.cells.resize(static_cast<std::size_t>(base.width) * static_cast<std::size_t>(base.height));
+  for (int y = 0; y < base.height; ++y) {
+    for (int x = 0; x < base.width; ++x) {
+      const std::uint16_t v = grid.values()[grid.index(x0 + x, y0 + y)];
+      base.cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(base.width) + static_cast<std::size_t>(x)] =
+          v == kUnknownValue ? unknown_byte : to_byte(value_to_probability(v), floor_);
+    }
   }
   levels_.push_back(std::move(base));
   // Level h from level h-1: max of four blocks of 2^(h-1) cells (a block starting at x covers
-  // cells x .. x + 2^h - 1, so the grid grows by 2^(h-1) on the low side).
+  // cells x .. x + 2^h - 1, so the level grows by 2^(h-1) on the low side).
   for (int h = 1; h < depth; ++h) {
     const Level& prev = levels_.back();
     const int half = 1 << (h - 1);
     Level next;
-    next.offset = prev.offset + half;
-    next.width = prev.width + half;
-    next.height = prev.height + half;
-    next.cells.resize(static_cast<std::size_t>(next.width) * next.height);
+    next.offset_x = prev.offset_x + half;
+    next.offset_y = prev.offset_y + half;
+    next.width = prev.width > 0 ? prev.width + half : 0;
+    next.height = prev.height > 0 ? prev.height + half : 0;
+    next.cells.resize(static_cast<std::size_t>(next.width) * static_cast<std::size_t>(next.height));
     for (int y = 0; y < next.height; ++y) {
-      const int gy = y - next.offset;  // grid coordinates
+      const int gy = y - next.offset_y;  // grid coordinates
       for (int x = 0; x < next.width; ++x) {
-        const int gx = x - next.offset;
+        const int gx = x - next.offset_x;
         const int m = std::max(std::max(prev.at(gx, gy), prev.at(gx + half, gy)),
                                std::max(prev.at(gx, gy + half), prev.at(gx + half, gy + half)));
-        next.cells[static_cast<std::size_t>(y) * next.width + x] = static_cast<std::uint8_t>(m);
+        next.cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(next.width) + static_cast<std::size_t>(x)] =
+            static_cast<std::uint8_t>(m);
       }
     }
     levels_.push_back(std::move(next));

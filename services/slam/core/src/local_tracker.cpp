@@ -118,6 +118,7 @@ const FastMatcher& LocalTracker::target_matcher(const Submap& target) {
   // always runs on the current grid.
   if (!matcher_ || matcher_target_ != &target ||
       target.num_scans - matcher_scans_ >= std::max(config_.local_matcher_rebuild_nodes, 1)) {
+    matcher_.reset();  // before building the next: never two at a time
     matcher_ = std::make_unique<FastMatcher>(target.grid, config_.local_branch_depth,
                                              static_cast<float>(config_.local_score_floor),
                                              static_cast<float>(config_.local_unknown_probability));

@@ -110,6 +110,42 @@ TEST(FastMatcher, FindsAPlantedLoop) {
   EXPECT_FALSE(matcher.match(drifted, adaptive_voxel_filter(corridor, 100, 0.9f), fo).ok);
 }
 
+TEST(FastMatcher, LevelsCoverOnlyTheObservedCells) {
+  // The same observed cells in a grid grown far beyond them (as a young submap grows by doubling):
+  // the levels cover the observed box only, so they take the same memory and match the same.
+  const auto world = test::make_room();
+  ProbabilityGrid grid = map_from(world, {{0.0, 0.0, 0.0}, {-4.0, 0.0, 0.3}});
+  grid.crop_to_known();
+  ProbabilityGrid grown = grid;
+  grown.grow_to_include({40.0f, -35.0f});
+  ASSERT_GT(grown.values().size(), 8 * grid.values().size());
+  std::mt19937 rng(4);
+  test::ScanOptions o;
+  o.noise_m = 0.01;
+  const PointCloud points = test::points_of(test::make_scan(world, {0.7, 0.4, 0.2}, 0, o, rng));
+  FastMatchOptions fo;
+  fo.linear_window_m = 1.5;
+  fo.angular_window_rad = 0.4;
+  fo.translation_cost = 0.5;
+  for (const float floor : {kMinProbability, 0.5f}) {
+    fo.min_score = static_cast<double>(floor) + 0.02;
+    const FastMatcher a(grid, 6, floor), b(grown, 6, floor);
+    EXPECT_EQ(a.memory_bytes(), b.memory_bytes());
+    EXPECT_LT(b.memory_bytes(), 2 * 6 * grid.values().size());
+    const MatchResult ma = a.match({0.5, 0.5, 0.1}, points, fo), mb = b.match({0.5, 0.5, 0.1}, points, fo);
+    ASSERT_TRUE(ma.ok);
+    ASSERT_TRUE(mb.ok);
+    EXPECT_EQ(ma.pose.x, mb.pose.x);
+    EXPECT_EQ(ma.pose.y, mb.pose.y);
+    EXPECT_EQ(ma.pose.theta, mb.pose.theta);
+    EXPECT_EQ(ma.score, mb.score);
+    EXPECT_NEAR(ma.pose.x, 0.7, 0.05);
+    EXPECT_NEAR(ma.pose.y, 0.4, 0.05);
+  }
+  // Never-observed cells scoring above 0 (unknown 0.5 over a floor of 0.1): the whole grid.
+  EXPECT_GT(FastMatcher(grown, 6, kMinProbability, 0.5f).memory_bytes(), 6 * grid.values().size());
+}
+
 TEST(FastMatcher, FullSearchFindsThePoseWithoutAGuess) {
   const auto world = test::make_room();
   ProbabilityGrid grid = map_from(world, {{-5.0, 0.0, 0.0}, {-4.0, 2.0, 0.5}});

@@ -44,12 +44,14 @@ class FastMatcher {
   int depth() const { return static_cast<int>(levels_.size()); }
 
  private:
+  // Levels cover only the cells that can score above 0: when never-observed cells score 0, the
+  // box of observed cells (the rest of the grid scores 0 through at()), else the whole grid.
   struct Level {
-    int offset = 0;  // cells: level cell (0,0) is grid cell (-offset, -offset)
+    int offset_x = 0, offset_y = 0;  // cells: level cell (0,0) is grid cell (-offset_x, -offset_y)
     int width = 0, height = 0;
     std::vector<std::uint8_t> cells;
     int at(int x, int y) const {
-      const auto ux = static_cast<unsigned>(x + offset), uy = static_cast<unsigned>(y + offset);
+      const auto ux = static_cast<unsigned>(x + offset_x), uy = static_cast<unsigned>(y + offset_y);
       if (ux >= static_cast<unsigned>(width) || uy >= static_cast<unsigned>(height)) return 0;
       return cells[static_cast<std::size_t>(uy) * static_cast<unsigned>(width) + ux];
     }
