@@ -18,6 +18,7 @@ CompactGrid::CompactGrid(const ProbabilityGrid& grid)
       origin_(grid.origin()),
       width_(grid.width()),
       height_(grid.height()),
+      stored_(grid.stored_box()),
       known_(grid.known_box()) {
   const auto& cells = grid.values();
   const std::size_t n = cells.size();
@@ -34,7 +35,7 @@ CompactGrid::CompactGrid(const ProbabilityGrid& grid)
 }
 
 ProbabilityGrid CompactGrid::decompress() const {
-  const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  const std::size_t n = stored_cells();
   std::vector<std::uint8_t> planes(2 * n);
   if (n > 0) {
     const std::size_t size = ZSTD_decompress(planes.data(), planes.size(), bytes_.data(), bytes_.size());
@@ -44,7 +45,7 @@ ProbabilityGrid CompactGrid::decompress() const {
   for (std::size_t i = 0; i < n; ++i) {
     cells[i] = static_cast<std::uint16_t>(planes[i] | (planes[n + i] << 8));
   }
-  return ProbabilityGrid(resolution_, origin_, width_, height_, std::move(cells), known_);
+  return ProbabilityGrid(resolution_, origin_, width_, height_, stored_, std::move(cells), known_);
 }
 
 }  // namespace flydar::slam

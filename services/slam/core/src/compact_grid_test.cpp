@@ -19,11 +19,12 @@ void expect_same_grid(const ProbabilityGrid& a, const ProbabilityGrid& b) {
   EXPECT_EQ(a.origin(), b.origin());
   ASSERT_EQ(a.width(), b.width());
   ASSERT_EQ(a.height(), b.height());
-  const auto ka = a.known_box(), kb = b.known_box();
-  EXPECT_EQ(ka.x0, kb.x0);
-  EXPECT_EQ(ka.y0, kb.y0);
-  EXPECT_EQ(ka.x1, kb.x1);
-  EXPECT_EQ(ka.y1, kb.y1);
+  for (const auto& [ka, kb] : {std::pair{a.known_box(), b.known_box()}, std::pair{a.stored_box(), b.stored_box()}}) {
+    EXPECT_EQ(ka.x0, kb.x0);
+    EXPECT_EQ(ka.y0, kb.y0);
+    EXPECT_EQ(ka.x1, kb.x1);
+    EXPECT_EQ(ka.y1, kb.y1);
+  }
   EXPECT_TRUE(a.values() == b.values());
 }
 
@@ -68,7 +69,8 @@ TEST(CompactGrid, EmptyGrids) {
   ProbabilityGrid released(0.05, {0.0, 0.0}, 16);
   released.release();
   expect_same_grid(released, CompactGrid(released).decompress());
-  EXPECT_THROW(ProbabilityGrid(0.05, {0.0, 0.0}, 4, 4, std::vector<std::uint16_t>(15), {}), std::invalid_argument);
+  EXPECT_THROW(ProbabilityGrid(0.05, {0.0, 0.0}, 4, 4, {0, 0, 3, 3}, std::vector<std::uint16_t>(15), {}),
+               std::invalid_argument);
 }
 
 TEST(CompactGrid, MatchingOnTheDecompressedGridIsUnchanged) {

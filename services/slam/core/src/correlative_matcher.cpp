@@ -21,8 +21,6 @@ MatchResult correlative_match(const ProbabilityGrid& grid, const Rigid2& predict
   const int n_angles = static_cast<int>(std::ceil(options.angular_window_rad / step));
   const int n_linear = static_cast<int>(std::ceil(options.linear_window_m / res));
   const auto& table = value_to_probability_table();
-  const auto& cells = grid.values();
-  const int w = grid.width(), h = grid.height();
   const double inv_n = 1.0 / static_cast<double>(points.size());
   std::vector<Eigen::Array2i> discrete(points.size());
   // Translation penalties, per offset.
@@ -47,8 +45,7 @@ MatchResult correlative_match(const ProbabilityGrid& grid, const Rigid2& predict
         float sum = 0.0f;
         for (const auto& c : discrete) {
           const int x = c.x() + dx, y = c.y() + dy;
-          sum += (x >= 0 && y >= 0 && x < w && y < h) ? table[cells[static_cast<std::size_t>(y) * w + x]]
-                                                      : kMinProbability;
+          sum += table[grid.value(x, y)];  // unknown (also beyond the grid): kMinProbability
         }
         const double score = static_cast<double>(sum) * inv_n;
         if (score <= best_weighted) continue;  // the penalty only lowers it

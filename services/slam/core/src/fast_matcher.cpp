@@ -21,11 +21,12 @@ FastMatcher::FastMatcher(const ProbabilityGrid& grid, int depth, float floor, fl
   const std::uint8_t unknown_byte = to_byte(unknown, floor_);
   int x0 = 0, y0 = 0, x1 = width_ - 1, y1 = height_ - 1;
   if (unknown_byte == 0) {
+    const ProbabilityGrid::Box stored = grid.stored_box();
     x0 = width_, y0 = height_, x1 = -1, y1 = -1;
-    for (int y = 0; y < height_; ++y) {
-      const std::uint16_t* row = grid.values().data() + grid.index(0, y);
-      for (int x = 0; x < width_; ++x) {
-        if (row[x] == kUnknownValue) continue;
+    for (int y = stored.y0; y <= stored.y1; ++y) {
+      const std::uint16_t* row = grid.values().data() + grid.index(stored.x0, y);
+      for (int x = stored.x0; x <= stored.x1; ++x) {
+        if (row[x - stored.x0] == kUnknownValue) continue;
         x0 = std::min(x0, x);
         x1 = std::max(x1, x);
         y0 = std::min(y0, y);
@@ -42,7 +43,7 @@ FastMatcher::FastMatcher(const ProbabilityGrid& grid, int depth, float floor, fl
   base.cells.resize(static_cast<std::size_t>(base.width) * static_cast<std::size_t>(base.height));
   for (int y = 0; y < base.height; ++y) {
     for (int x = 0; x < base.width; ++x) {
-      const std::uint16_t v = grid.values()[grid.index(x0 + x, y0 + y)];
+      const std::uint16_t v = grid.value(x0 + x, y0 + y);
       base.cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(base.width) + static_cast<std::size_t>(x)] =
           v == kUnknownValue ? unknown_byte : to_byte(value_to_probability(v), floor_);
     }

@@ -41,6 +41,38 @@ TEST(ProbabilityGrid, GrowingKeepsCellsInPlace) {
   EXPECT_EQ(grid.value(c.x(), c.y()), 1234);
 }
 
+TEST(ProbabilityGrid, StoresOnlyAWindowAroundWrittenCells) {
+  // A 120 m diagonal ray from the origin doubles the extent (half on each side) to 4096 x 4096
+  // cells, but only the cells around the points passed to grow_to_include() are stored.
+  ProbabilityGrid grid(0.05, {0.0, 0.0}, 128);
+  const Eigen::Vector2f far(85.0f, 85.0f);
+  grid.grow_to_include({0.0f, 0.0f});
+  grid.grow_to_include(far);
+  EXPECT_EQ(grid.width(), 4096);
+  EXPECT_EQ(grid.height(), 4096);
+  const auto stored = grid.stored_box();
+  const Eigen::Array2i a = grid.cell_of({0.0f, 0.0f}), b = grid.cell_of(far);
+  EXPECT_TRUE(grid.stored(a.x(), a.y()));
+  EXPECT_TRUE(grid.stored(b.x(), b.y()));
+  EXPECT_LT(stored.x1 - stored.x0, 2000);  // 1700 cells from the origin to the point, and the margins
+  EXPECT_LT(grid.memory_bytes() * 4, 2u * static_cast<std::size_t>(grid.width()) * static_cast<std::size_t>(grid.height()));
+  // Cells outside the window read as unknown; cells inside keep their values as the grid grows.
+  grid.mutable_value(b.x(), b.y()) = 777;
+  grid.note_known(b.x(), b.y());
+  EXPECT_EQ(grid.value(grid.width() - 1, 0), kUnknownValue);
+  grid.grow_to_include({-60.0f, -60.0f});
+  const Eigen::Array2i b2 = grid.cell_of(far);
+  EXPECT_EQ(grid.value(b2.x(), b2.y()), 777);
+  EXPECT_TRUE(grid.stored(grid.cell_of({-60.0f, -60.0f}).x(), grid.cell_of({-60.0f, -60.0f}).y()));
+  // Cropping keeps the written cell and makes the window the whole (cropped) grid.
+  grid.crop_to_known(2);
+  EXPECT_EQ(grid.width(), 5);
+  const auto cropped = grid.stored_box();
+  EXPECT_EQ(cropped.x0, 0);
+  EXPECT_EQ(cropped.x1, 4);
+  EXPECT_EQ(grid.value(2, 2), 777);
+}
+
 TEST(RangeInserter, HitsAndFreeSpaceOncePerScan) {
   ProbabilityGrid grid(0.1, {0.0, 0.0}, 32);
   const RangeInserter inserter(0.55f, 0.49f);

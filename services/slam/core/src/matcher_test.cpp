@@ -118,7 +118,7 @@ TEST(FastMatcher, LevelsCoverOnlyTheObservedCells) {
   grid.crop_to_known();
   ProbabilityGrid grown = grid;
   grown.grow_to_include({40.0f, -35.0f});
-  ASSERT_GT(grown.values().size(), 8 * grid.values().size());
+  ASSERT_GT(static_cast<std::size_t>(grown.width()) * static_cast<std::size_t>(grown.height()), 8 * grid.values().size());
   std::mt19937 rng(4);
   test::ScanOptions o;
   o.noise_m = 0.01;

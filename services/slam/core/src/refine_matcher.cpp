@@ -34,7 +34,8 @@ float interpolate_probability(const ProbabilityGrid& grid, double x, double y, d
   cubic_weights(v - fv, wv, dwv);
   const auto& table = value_to_probability_table();
   double f = 0.0, fx = 0.0, fy = 0.0;
-  const bool inside = iu >= 1 && iv >= 1 && iu + 2 < grid.width() && iv + 2 < grid.height();
+  const ProbabilityGrid::Box stored = grid.stored_box();
+  const bool inside = iu - 1 >= stored.x0 && iv - 1 >= stored.y0 && iu + 2 <= stored.x1 && iv + 2 <= stored.y1;
   for (int j = 0; j < 4; ++j) {
     double row = 0.0, drow = 0.0;
     for (int i = 0; i < 4; ++i) {

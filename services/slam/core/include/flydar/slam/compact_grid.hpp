@@ -15,20 +15,26 @@ namespace flydar::slam {
 class CompactGrid {
  public:
   CompactGrid() = default;  // empty: decompresses to a 0 x 0 grid
-  // Compresses `grid` (its cells, geometry and known box).
+  // Compresses `grid` (its stored cells, geometry and known box).
   explicit CompactGrid(const ProbabilityGrid& grid);
 
-  // The original grid: same resolution, origin, size, known box and values.
+  // The original grid: same resolution, origin, size, stored and known boxes, and values.
   ProbabilityGrid decompress() const;
   std::size_t memory_bytes() const { return bytes_.capacity(); }
-  // Bytes of the uncompressed cells (2 per cell).
-  std::size_t raw_bytes() const { return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 2u; }
+  // Bytes of the uncompressed stored cells (2 per cell).
+  std::size_t raw_bytes() const { return stored_cells() * 2u; }
 
  private:
   double resolution_ = 0.05;
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   int width_ = 0, height_ = 0;
-  ProbabilityGrid::Box known_;
+  std::size_t stored_cells() const {
+    return stored_.empty() ? 0u
+                           : static_cast<std::size_t>(stored_.x1 - stored_.x0 + 1) *
+                                 static_cast<std::size_t>(stored_.y1 - stored_.y0 + 1);
+  }
+
+  ProbabilityGrid::Box stored_, known_;
   std::vector<std::uint8_t> bytes_;
 };
 

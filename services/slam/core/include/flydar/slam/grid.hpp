@@ -2,7 +2,9 @@
 // Probability grid: occupancy probabilities of square cells, stored as 15-bit values so that a
 // hit or miss update is a table lookup (the representation of Hess et al., "Real-Time Loop Closure
 // in 2D LIDAR SLAM", ICRA 2016, section IV). Value 0 means unknown; 1..32767 map linearly onto
-// [kMinProbability, kMaxProbability]. The grid grows (doubling) to include new points.
+// [kMinProbability, kMaxProbability]. The grid grows (doubling) to include new points; only a
+// window of it is allocated (the stored box), itself grown to cover the cells that were written:
+// a young submap's doubled extent is mostly never observed. Cells outside the window are unknown.
 #include <Eigen/Core>
 
 #include <cmath>
@@ -32,9 +34,9 @@ class ProbabilityGrid {
 
   // A grid of `cells` x `cells` centred on `center` (m).
   ProbabilityGrid(double resolution_m, const Eigen::Vector2d& center, int cells = 128);
-  // A grid with these cells (row-major, `width` x `height`), lower corner `origin` and known box (as
-  // stored by CompactGrid).
-  ProbabilityGrid(double resolution_m, const Eigen::Vector2d& origin, int width, int height,
+  // A grid of `width` x `height` cells with lower corner `origin`, whose `stored` box holds `cells`
+  // (row-major), and known box `known` (as kept by CompactGrid).
+  ProbabilityGrid(double resolution_m, const Eigen::Vector2d& origin, int width, int height, const Box& stored,
                   std::vector<std::uint16_t> cells, const Box& known);
 
   double resolution() const { return resolution_; }
@@ -51,19 +53,32 @@ class ProbabilityGrid {
     return origin_ + resolution_ * Eigen::Vector2d(ix + 0.5, iy + 0.5);
   }
   bool contains(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < width_ && iy < height_; }
-  std::uint16_t value(int ix, int iy) const { return contains(ix, iy) ? cells_[index(ix, iy)] : kUnknownValue; }
+  // The allocated window, in cells of the grid; every cell ever written lies inside it.
+  Box stored_box() const { return {stored_x0_, stored_y0_, stored_x0_ + stored_w_ - 1, stored_y0_ + stored_h_ - 1}; }
+  bool stored(int ix, int iy) const {
+    return static_cast<unsigned>(ix - stored_x0_) < static_cast<unsigned>(stored_w_) &&
+           static_cast<unsigned>(iy - stored_y0_) < static_cast<unsigned>(stored_h_);
+  }
+  std::uint16_t value(int ix, int iy) const { return stored(ix, iy) ? cells_[index(ix, iy)] : kUnknownValue; }
   float probability(int ix, int iy) const { return value_to_probability(value(ix, iy)); }
+  // A stored cell (grow_to_include() stores the cells around the points it was given).
   std::uint16_t& mutable_value(int ix, int iy) { return cells_[index(ix, iy)]; }
-  std::size_t index(int ix, int iy) const { return static_cast<std::size_t>(iy) * width_ + ix; }
+  // Index of a stored cell in values().
+  std::size_t index(int ix, int iy) const {
+    return static_cast<std::size_t>(iy - stored_y0_) * static_cast<std::size_t>(stored_w_) +
+           static_cast<std::size_t>(ix - stored_x0_);
+  }
+  // The stored cells, row-major over stored_box().
   const std::vector<std::uint16_t>& values() const { return cells_; }
   std::vector<std::uint16_t>& mutable_values() { return cells_; }
 
-  // Grows (by doubling, keeping cells aligned) until p lies inside with `margin` cells to spare.
+  // Grows (by doubling, keeping cells aligned) until p lies inside with `margin` cells to spare,
+  // and extends the stored window (by at least half its size, or 64 cells) to those cells.
   void grow_to_include(const Eigen::Vector2f& p, int margin = 2);
   Box known_box() const;
   void note_known(int ix, int iy);
   std::size_t memory_bytes() const { return cells_.capacity() * sizeof(std::uint16_t); }
-  // Frees spare capacity and crops the grid to its known cells plus `margin`.
+  // Frees spare capacity and crops the grid (and its stored window) to its known cells plus `margin`.
   void crop_to_known(int margin = 2);
   // Frees the cells: the grid becomes 0 x 0 (unknown everywhere), same resolution and origin.
   void release();
@@ -73,7 +88,8 @@ class ProbabilityGrid {
   double inv_resolution_;
   Eigen::Vector2d origin_;
   int width_, height_;
-  std::vector<std::uint16_t> cells_;
+  int stored_x0_ = 0, stored_y0_ = 0, stored_w_ = 0, stored_h_ = 0;
+  std::vector<std::uint16_t> cells_;  // stored_w_ x stored_h_
   Box known_;
 };
 
