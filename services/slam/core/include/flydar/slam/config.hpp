@@ -100,8 +100,9 @@ struct SlamConfig {
   double loop_huber_scale = 50.0;   // Huber loss on loop closures (weighted residual units; 0: none)
   // Finished submaps keep their grids compressed. A loop-closure search decompresses the grid
   // (2 bytes a cell) and builds its branch-and-bound grids (7 levels of one byte a cell); both are
-  // kept in a cache of at most this size, the least recently used dropped first.
-  double loop_matcher_cache_mb = 80.0;
+  // kept in a cache of at most this size, the least recently used dropped first. 100 MB holds as
+  // many submaps as the 80 MB of branch-and-bound grids alone did before the grids were compressed.
+  double loop_matcher_cache_mb = 100.0;
 
   // ---- pose graph
   int optimize_every_n_nodes = 90;
