@@ -11,9 +11,10 @@ function(flydar_target_warnings target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(FLYDAR_SANITIZE)
-    # GCC 12 reports std::vector fills as overflowing when ASan's checks are inlined (a known
-    # false positive of -Wstringop-overflow under -fsanitize=address); the plain build keeps it.
-    target_compile_options(${target} PRIVATE -Wno-stringop-overflow)
+    # GCC 12 under -fsanitize=address at -O1 reports std::vector fills as overflowing
+    # (-Wstringop-overflow) and std::regex's internal std::function as maybe uninitialised: known
+    # false positives of the instrumented code. The plain build (CI's main stage) keeps both.
+    target_compile_options(${target} PRIVATE -Wno-stringop-overflow -Wno-maybe-uninitialized)
   endif()
 endfunction()
 
