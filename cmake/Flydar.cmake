@@ -10,10 +10,11 @@ function(flydar_target_warnings target)
   if(FLYDAR_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
-  if(FLYDAR_SANITIZE)
+  if(FLYDAR_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12 under -fsanitize=address at -O1 reports std::vector fills as overflowing
     # (-Wstringop-overflow) and std::regex's internal std::function as maybe uninitialised: known
-    # false positives of the instrumented code. The plain build (CI's main stage) keeps both.
+    # false positives of the instrumented code (clang, the fuzz build, has neither). The plain
+    # build (CI's main stage) keeps both.
     target_compile_options(${target} PRIVATE -Wno-stringop-overflow -Wno-maybe-uninitialized)
   endif()
 endfunction()

@@ -7,7 +7,7 @@
 # --ci turns compiler warnings into errors and builds optimised without debug information
 # (Release at -O2: a third less compile time than RelWithDebInfo on CI's 2 cores; the default
 # build keeps -O2 -g for debugging). --sanitize builds every target with those sanitizers, the
-# usual way: -O1 with line tables, the first report fatal (tools/test.sh's main stage).
+# usual way: -O1 with line tables, the first report fatal (tools/test.sh's asan stage).
 # Safe to rerun: it only installs what is missing and rebuilds what changed.
 set -euo pipefail
 

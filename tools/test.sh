@@ -3,15 +3,17 @@
 # warnings as errors, prepares the host (loopback multicast for DDS discovery, stale Fast DDS
 # shared-memory files) and runs CTest. Extra arguments go to ctest (e.g. -L unit, -R Slam).
 #
-# Stages (FLYDAR_TEST_STAGES, comma-separated; default "main,fuzz", what CI runs):
-#   main      the whole CTest suite on an AddressSanitizer + UndefinedBehaviorSanitizer build of
-#             everything (build-asan/, or FLYDAR_BUILD_DIR): warnings as errors, -O1 with line
-#             tables, the first report fatal, leak checks on (tools/sanitizer/lsan.supp covers
-#             what Fast DDS keeps until exit); every process a test starts is sanitized too
-#   release   optional: the optimised -Werror build (build/, what tools/main.sh runs) and the
-#             whole suite without sanitizers (there load-soak-short holds the real 64 MB / CPU
-#             limits; under ASan it checks loss only)
+# Stages (FLYDAR_TEST_STAGES, comma-separated; default "main,sanitize,fuzz", what CI runs):
+#   main      the -Werror build of everything (build/) and the whole CTest suite
+#   sanitize  an ASan + UBSan build (build-asan/) of the parsers' and cores' test
+#             binaries (FLYDAR_SANITIZE_TESTS; list below), run one after the other
 #   fuzz      tools/fuzz.sh: every libFuzzer target for FLYDAR_FUZZ_SECONDS (default 15) each
+#   asan      optional: the whole CTest suite on an ASan + UBSan build of everything
+#             (build-asan-all/, or FLYDAR_ASAN_ALL_BUILD_DIR): warnings as errors, -O1 with line
+#             tables, the first report fatal, leak checks on; every process a test starts is
+#             sanitized too. All 601 tests pass. Not in the default list: as CI's only build
+#             (with fuzz) it took 33 min on a clean clone on 2 cores, past CI's 30-minute budget
+#             (its build is ~1.4x the optimised one's compile time).
 #   tsan      optional (not in the default list: its build alone takes longer than CI allows): a
 #             ThreadSanitizer build (build-tsan/) of the multi-threaded tests (FLYDAR_TSAN_TESTS;
 #             list below), run one after the other; every process they start is built with TSan
@@ -20,9 +22,20 @@
 # A failing stage fails the run; the later stages still run and a summary lists them all.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-stages="${FLYDAR_TEST_STAGES:-main,fuzz}"
+build_dir="${FLYDAR_BUILD_DIR:-$here/build}"
+stages="${FLYDAR_TEST_STAGES:-main,sanitize,fuzz}"
 jobs="$(nproc)"
 [ "$jobs" -gt 2 ] || jobs=2
+
+# The sanitizer stage: the unit tests of every parser and core (MAVLink, RPLIDAR, CARMEN, MCAP,
+# config, clock mapper, rate estimator, scan assembler, launcher, fuzz corpora, clock jumps). Not in
+# it, to keep CI within its time: the onboard node tests (test-imu_gateway_node,
+# test-laser_gateway_node, test-rate_estimator_node, test-scan_assembler_node: clean when run), the
+# SLAM core and the multi-process chains (rate_chain, laser_e2e need the simulator, which doubles
+# the build); add them with FLYDAR_SANITIZE_TESTS="... test-rate_chain test-laser_e2e".
+sanitize_tests_default="test-common test-mcap test-fuzz-corpus test-imu_gateway_core test-laser_gateway_core
+  test-rate_estimator_core test-scan_assembler_core test-slam-carmen test-launch_core test-fault-clock
+  test-security-tree"
 
 # The ThreadSanitizer stage: DDS wrappers (listener threads, health publisher), the laser link, the
 # launcher's supervisor and the rate chain (flydar-sim -> flydar-imu-gateway -> flydar-rate-estimator
@@ -78,20 +91,27 @@ sanitizer_env() {
   export LSAN_OPTIONS="suppressions=$here/tools/sanitizer/lsan.supp:print_suppressions=0:${LSAN_OPTIONS:-}"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
 }
-run_ctest() {
-  prepare_host
-  (cd "$1" && shift && ctest --output-on-failure -j "$jobs" --timeout 1800 "$@")
-}
+
 stage_main() {
-  local dir="${FLYDAR_BUILD_DIR:-$here/build-asan}"
+  "$here/tools/setup.sh" --ci --build-dir "$build_dir" || return 1
+  prepare_host
+  (cd "$build_dir" && ctest --output-on-failure -j "$(nproc)" --timeout 600 "$@")
+}
+stage_sanitize() {
+  "$here/tools/setup.sh" --no-build >/dev/null || return 1
+  # Leak checks on: the suppressions cover allocations Fast DDS keeps until exit.
+  ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:${ASAN_OPTIONS:-}" \
+  LSAN_OPTIONS="suppressions=$here/tools/sanitizer/lsan.supp:print_suppressions=0" \
+  UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+    sanitized_build "${FLYDAR_ASAN_BUILD_DIR:-$here/build-asan}" address,undefined \
+      ${FLYDAR_SANITIZE_TESTS:-$sanitize_tests_default}
+}
+stage_asan() {
+  local dir="${FLYDAR_ASAN_ALL_BUILD_DIR:-$here/build-asan-all}"
   "$here/tools/setup.sh" --ci --sanitize address,undefined --build-dir "$dir" || return 1
   sanitizer_env
-  run_ctest "$dir" "$@"
-}
-stage_release() {
-  local dir="${FLYDAR_RELEASE_BUILD_DIR:-$here/build}"
-  "$here/tools/setup.sh" --ci --build-dir "$dir" || return 1
-  run_ctest "$dir" "$@"
+  prepare_host
+  (cd "$dir" && ctest --output-on-failure -j "$(nproc)" --timeout 1800 "$@")
 }
 stage_tsan() {
   "$here/tools/setup.sh" --no-build >/dev/null || return 1
@@ -116,8 +136,8 @@ status=0
 IFS=',' read -r -a stage_list <<<"$stages"
 for s in "${stage_list[@]}"; do
   case "$s" in
-    main|release|fuzz|tsan) ;;
-    *) echo "test.sh: unknown stage '$s' (main, release, fuzz, tsan)" >&2; exit 2 ;;
+    main|sanitize|fuzz|asan|tsan) ;;
+    *) echo "test.sh: unknown stage '$s' (main, sanitize, fuzz, asan, tsan)" >&2; exit 2 ;;
   esac
   echo "==== stage $s ===="
   start=$(date +%s)

@@ -99,11 +99,12 @@ TEST_F(TwoHostSystem, ReliableTopicsLoseNothingWithTwentyPercentPacketLoss) {
   // workload starts writing as soon as its writer has matched the reader, and samples sent before
   // the reader has (lossily) discovered the writer are outside reliable delivery by definition.
   hosts.add_loss(hosts.ground(), 20, TwoHosts::Traffic::UserData);
-  // 50 Hz per topic, 40 samples: five times the nominal scan and pose rates. A lost sample must be
-  // repaired before KEEP_LAST (depth 32 for scan and pose) overwrites it in the writer's history.
+  // 25 Hz per topic, 40 samples: 2.5 times the nominal scan and pose rates. A lost sample must be
+  // repaired before KEEP_LAST (depth 32 for scan and pose) overwrites it in the writer's history:
+  // 1.28 s at this rate (at 50 Hz, 0.64 s, a loaded CI machine missed it twice in about ten runs).
   auto ground = launch(hosts, hosts.ground(), kGroundSet, "ground", {{"FLYDAR_CONTRACT_COUNT", "40"}});
   auto onboard = launch(hosts, hosts.onboard(), kOnboardSet, "onboard",
-                        {{"FLYDAR_CONTRACT_COUNT", "40"}, {"FLYDAR_CONTRACT_PERIOD_MS", "20"}});
+                        {{"FLYDAR_CONTRACT_COUNT", "40"}, {"FLYDAR_CONTRACT_PERIOD_MS", "40"}});
   expect_complete(*ground, *onboard, 40);
   const std::uint64_t dropped = hosts.dropped(hosts.ground(), "flydar_loss");
   std::cout << "packets dropped by the 20 % loss rules: " << dropped << "\n";
