@@ -118,14 +118,25 @@ int ChildProcess::stop(std::chrono::milliseconds grace) {
 std::string ChildProcess::stdout_text() const { return read_file(out_path_); }
 std::string ChildProcess::stderr_text() const { return read_file(err_path_); }
 
-bool ChildProcess::wait_for_output(const std::string& needle, std::chrono::milliseconds timeout) {
+namespace {
+template <typename Text>
+bool wait_for_text(ChildProcess& child, Text text, const std::string& needle, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
-    if (stdout_text().find(needle) != std::string::npos) return true;
-    if (!running()) return stdout_text().find(needle) != std::string::npos;
+    if (text().find(needle) != std::string::npos) return true;
+    if (!child.running()) return text().find(needle) != std::string::npos;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return false;
+}
+}  // namespace
+
+bool ChildProcess::wait_for_output(const std::string& needle, std::chrono::milliseconds timeout) {
+  return wait_for_text(*this, [this] { return stdout_text(); }, needle, timeout);
+}
+
+bool ChildProcess::wait_for_stderr(const std::string& needle, std::chrono::milliseconds timeout) {
+  return wait_for_text(*this, [this] { return stderr_text(); }, needle, timeout);
 }
 
 std::string bin_path(const std::string& name) {

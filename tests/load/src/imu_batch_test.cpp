@@ -164,8 +164,14 @@ std::map<std::uint32_t, Tick> run_estimator(int domain, bool singles, bool batch
     ticks[r.seq()] = {dds::from_msg_time(r.stamp()), r.rate_rad_s(), r.heading_rad(), static_cast<int>(r.state())};
   });
   testing::ChildProcess estimator(testing::bin_path("flydar-rate-estimator"), {},
-                                  {{"FLYDAR_DDS_DOMAIN", std::to_string(domain)}, {"FLYDAR_LOG_LEVEL", "warn"}});
+                                  {{"FLYDAR_DDS_DOMAIN", std::to_string(domain)}, {"FLYDAR_LOG_LEVEL", "debug"}});
   EXPECT_TRUE(imu.wait_for_matched(1, 20s) && batch.wait_for_matched(1, 20s) && rate.wait_for_matched(1, 20s))
+      << estimator.stderr_text();
+  // Matching is two-sided: this reader seeing the estimator's writer does not mean the writer has
+  // seen this reader yet, and flydar/rate is volatile, so ticks published before that are never
+  // delivered here (under load the estimator can run through every sample first). Wait for the
+  // estimator's side too; likewise its readers for the feeder's writers.
+  EXPECT_TRUE(estimator.wait_for_stderr("writer " + std::string(topics::kRate) + ": 1 matched reader", 20s))
       << estimator.stderr_text();
   // Stamps from the next whole second but one: the same tick grid in every run, and ahead of the
   // host clock, so the estimator's ticking on the host clock (after 200 ms without input, e.g. a

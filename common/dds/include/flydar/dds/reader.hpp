@@ -5,6 +5,7 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <chrono>
@@ -103,6 +104,7 @@ class Reader {
     void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override {
       matched.store(info.current_count);
+      spdlog::debug("reader {}: {} matched writer(s)", owner->topic_name_, info.current_count);
     }
     void on_sample_lost(eprosima::fastdds::dds::DataReader*, const eprosima::fastdds::dds::SampleLostStatus& s) override {
       lost.store(static_cast<std::uint64_t>(s.total_count));

@@ -4,6 +4,7 @@
 // namespace flydar) rather than `using namespace flydar; dds::...`, which is ambiguous.
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <chrono>
@@ -22,6 +23,7 @@ class Writer {
  public:
   Writer(Participant& participant, std::string_view topic, const EndpointOptions& options = {})
       : participant_(participant), topic_name_(topic) {
+    listener_.topic = &topic_name_;
     auto* t = participant.topic(topic_name_, eprosima::fastdds::dds::TypeSupport(new typename PubSubTypeOf<T>::type()));
     writer_ = participant.publisher()->create_datawriter(t, writer_qos(participant.publisher(), topic, options),
                                                          &listener_);
@@ -69,9 +71,13 @@ class Writer {
  private:
   struct Listener : eprosima::fastdds::dds::DataWriterListener {
     std::atomic<int> matched{0};
+    const std::string* topic = nullptr;
     void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                                 const eprosima::fastdds::dds::PublicationMatchedStatus& info) override {
       matched.store(info.current_count);
+      // A volatile topic delivers only what is written after this match: tests that must see every
+      // sample from the start wait for this line (FLYDAR_LOG_LEVEL=debug).
+      spdlog::debug("writer {}: {} matched reader(s)", *topic, info.current_count);
     }
   };
   Participant& participant_;

@@ -32,6 +32,8 @@ class ChildProcess {
   std::string stderr_text() const;
   // Waits until stdout contains `needle`; false on timeout or exit.
   bool wait_for_output(const std::string& needle, std::chrono::milliseconds timeout);
+  // The same for stderr (where the services log).
+  bool wait_for_stderr(const std::string& needle, std::chrono::milliseconds timeout);
 
  private:
   pid_t pid_ = -1;
