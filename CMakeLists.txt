@@ -16,6 +16,7 @@ option(FLYDAR_BUILD_TESTS "Build unit, integration and system tests" ON)
 option(FLYDAR_BUILD_BENCH "Build benchmarks" ON)
 option(FLYDAR_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 set(FLYDAR_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
+option(FLYDAR_SANITIZE_EXE_O0 "Sanitized builds: executables at -O0, libraries at the build type's level (cmake/Flydar.cmake)" ON)
 
 # Every executable lands in build/bin, every library in build/lib.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

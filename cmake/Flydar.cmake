@@ -17,12 +17,30 @@ function(flydar_target_warnings target)
     # build (CI's main stage) keeps both.
     target_compile_options(${target} PRIVATE -Wno-stringop-overflow -Wno-maybe-uninitialized)
   endif()
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    # Clang's -Wdouble-promotion also flags plain float -> double initialisations, assignments,
+    # returns and arguments (GCC's flags only a float operand promoted to match a double one),
+    # which this tree does on purpose where float storage meets double computation (scan ranges,
+    # grid probabilities). GCC's reading is the project's rule; clang builds leave it to GCC.
+    target_compile_options(${target} PRIVATE -Wno-double-promotion)
+  endif()
 endfunction()
 
 function(flydar_target_sanitize target)
   if(FLYDAR_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=${FLYDAR_SANITIZE} -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=${FLYDAR_SANITIZE})
+  endif()
+endfunction()
+
+# In a sanitized build, executables (tests, benchmarks, the services' thin nodes, tools) compile
+# at -O0 when FLYDAR_SANITIZE_EXE_O0 is on: they are two thirds of the compile time, GCC compiles
+# them ~2.7x faster at -O0 than at -O1 under -fsanitize=address,undefined, and the instrumentation
+# is the same (reports are, if anything, more precise). The libraries, where the algorithms and
+# the tests' run time live, keep the build type's level.
+function(flydar_target_executable_opt target)
+  if(FLYDAR_SANITIZE AND FLYDAR_SANITIZE_EXE_O0)
+    target_compile_options(${target} PRIVATE -O0)
   endif()
 endfunction()
 
@@ -47,6 +65,7 @@ function(flydar_add_executable name)
   target_link_libraries(flydar-${name} PRIVATE ${A_DEPS})
   flydar_target_warnings(flydar-${name})
   flydar_target_sanitize(flydar-${name})
+  flydar_target_executable_opt(flydar-${name})
 endfunction()
 
 # flydar_add_gtest(name SOURCES ... [DEPS ...] [LABELS ...] [TIMEOUT s] [SERIAL])
@@ -72,6 +91,7 @@ function(flydar_add_gtest name)
     FLYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLYDAR_BINARY_DIR="${PROJECT_BINARY_DIR}")
   flydar_target_warnings(test-${name})
   flydar_target_sanitize(test-${name})
+  flydar_target_executable_opt(test-${name})
   set(props LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT})
   if(A_SERIAL)
     list(APPEND props RUN_SERIAL TRUE)
@@ -93,6 +113,7 @@ function(flydar_add_bench name)
     FLYDAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLYDAR_BINARY_DIR="${PROJECT_BINARY_DIR}")
   flydar_target_warnings(bench-${name})
   flydar_target_sanitize(bench-${name})
+  flydar_target_executable_opt(bench-${name})
 endfunction()
 
 # Adds every immediate subfolder of `parent` that has a CMakeLists.txt, in name order.

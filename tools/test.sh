@@ -3,17 +3,17 @@
 # warnings as errors, prepares the host (loopback multicast for DDS discovery, stale Fast DDS
 # shared-memory files) and runs CTest. Extra arguments go to ctest (e.g. -L unit, -R Slam).
 #
-# Stages (FLYDAR_TEST_STAGES, comma-separated; default "main,sanitize,fuzz", what CI runs):
-#   main      the -Werror build of everything (build/) and the whole CTest suite
-#   sanitize  an ASan + UBSan build (build-asan/) of the parsers' and cores' test
-#             binaries (FLYDAR_SANITIZE_TESTS; list below), run one after the other
+# Stages (FLYDAR_TEST_STAGES, comma-separated; default "asan,fuzz", what CI runs):
+#   asan      the whole CTest suite on an ASan + UBSan build of everything (build-asan-all/, or
+#             FLYDAR_ASAN_ALL_BUILD_DIR; clang, or FLYDAR_ASAN_COMPILER=gcc): warnings as errors,
+#             libraries at -O1 with line tables, executables at -O0, the first report fatal, leak
+#             checks on; every process a test starts (services, tools, simulator) is sanitized too
 #   fuzz      tools/fuzz.sh: every libFuzzer target for FLYDAR_FUZZ_SECONDS (default 15) each
-#   asan      optional: the whole CTest suite on an ASan + UBSan build of everything
-#             (build-asan-all/, or FLYDAR_ASAN_ALL_BUILD_DIR): warnings as errors, -O1 with line
-#             tables, the first report fatal, leak checks on; every process a test starts is
-#             sanitized too. All 601 tests pass. Not in the default list: as CI's only build
-#             (with fuzz) it took 33 min on a clean clone on 2 cores, past CI's 30-minute budget
-#             (its build is ~1.4x the optimised one's compile time).
+#   main      optional: the optimised GCC -Werror build (build/, what tools/main.sh runs) and the
+#             whole CTest suite there, with the real CPU and memory limits of load-soak-short.
+#             Not in the default list: with it, CI would need ~40 min on 2 cores.
+#   sanitize  optional: an ASan + UBSan build (build-asan/) of the parsers' and cores' test
+#             binaries only (FLYDAR_SANITIZE_TESTS; list below), run one after the other
 #   tsan      optional (not in the default list: its build alone takes longer than CI allows): a
 #             ThreadSanitizer build (build-tsan/) of the multi-threaded tests (FLYDAR_TSAN_TESTS;
 #             list below), run one after the other; every process they start is built with TSan
@@ -23,7 +23,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir="${FLYDAR_BUILD_DIR:-$here/build}"
-stages="${FLYDAR_TEST_STAGES:-main,sanitize,fuzz}"
+stages="${FLYDAR_TEST_STAGES:-asan,fuzz}"
 jobs="$(nproc)"
 [ "$jobs" -gt 2 ] || jobs=2
 
@@ -99,16 +99,14 @@ stage_main() {
 }
 stage_sanitize() {
   "$here/tools/setup.sh" --no-build >/dev/null || return 1
-  # Leak checks on: the suppressions cover allocations Fast DDS keeps until exit.
-  ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:${ASAN_OPTIONS:-}" \
-  LSAN_OPTIONS="suppressions=$here/tools/sanitizer/lsan.supp:print_suppressions=0" \
-  UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-    sanitized_build "${FLYDAR_ASAN_BUILD_DIR:-$here/build-asan}" address,undefined \
+  sanitizer_env
+  sanitized_build "${FLYDAR_ASAN_BUILD_DIR:-$here/build-asan}" address,undefined \
       ${FLYDAR_SANITIZE_TESTS:-$sanitize_tests_default}
 }
 stage_asan() {
   local dir="${FLYDAR_ASAN_ALL_BUILD_DIR:-$here/build-asan-all}"
-  "$here/tools/setup.sh" --ci --sanitize address,undefined --build-dir "$dir" || return 1
+  "$here/tools/setup.sh" --ci --sanitize address,undefined --compiler "${FLYDAR_ASAN_COMPILER:-clang}" \
+    --build-dir "$dir" || return 1
   sanitizer_env
   prepare_host
   (cd "$dir" && ctest --output-on-failure -j "$(nproc)" --timeout 1800 "$@")
@@ -141,7 +139,8 @@ for s in "${stage_list[@]}"; do
   esac
   echo "==== stage $s ===="
   start=$(date +%s)
-  if "stage_$s" "$@"; then r=ok; else r=FAILED; status=1; fi
+  # A subshell each: a stage's environment (sanitizer options) stays out of the next one.
+  if ("stage_$s" "$@"); then r=ok; else r=FAILED; status=1; fi
   summary+=("$(printf '%-9s %-6s %5d s' "$s" "$r" $(( $(date +%s) - start )))")
 done
 echo "==== summary ===="

@@ -72,11 +72,11 @@ DataWriterQos writer_qos(Publisher* publisher, std::string_view topic, const End
     // history (1 s of samples) for each ACKNACK. Heartbeats on a short period instead: repairs
     // start within kStreamHeartbeatPeriod_s, ~1/100 of the acknowledgement traffic at 1 kHz.
     qos.reliable_writer_qos().disable_heartbeat_piggyback = true;
-    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(kStreamHeartbeatPeriod_s);
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(static_cast<long double>(kStreamHeartbeatPeriod_s));
   }
   if (options.heartbeat_period_s > 0) {
     // Readers acknowledge on heartbeats: a short period makes wait_for_acknowledgments() prompt.
-    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(options.heartbeat_period_s);
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(static_cast<long double>(options.heartbeat_period_s));
   }
   qos.data_sharing().off();
   return qos;

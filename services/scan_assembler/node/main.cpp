@@ -36,8 +36,13 @@ class HealthSync {
   void update(HealthCounters& h, const AssemblerStats& s) {
     push("in", s.laser_in, [&](std::uint64_t d) { h.in(d); });
     push("out", s.points_out, [&](std::uint64_t d) { h.out(d); });
-    for (const auto& [reason, n] : s.rejected) push("r/" + reason, n, [&](std::uint64_t d) { h.reject(reason, d); });
-    for (const auto& [reason, n] : s.dropped_samples) {
+    // (Named copies of the bindings: C++20 lets lambdas capture structured bindings, clang 14 not yet.)
+    for (const auto& [key, n] : s.rejected) {
+      const std::string& reason = key;
+      push("r/" + reason, n, [&](std::uint64_t d) { h.reject(reason, d); });
+    }
+    for (const auto& [key, n] : s.dropped_samples) {
+      const std::string& reason = key;
       if (reason == "partial_revolution") continue;  // the start-up half turn and the turn after a drop
       // Only a sample given up for lack of time is lost; the others arrived while no heading was
       // known (estimator not locked, before the first rate, revolution too slow on the ground) or

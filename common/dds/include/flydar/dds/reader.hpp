@@ -64,7 +64,7 @@ class Reader {
   }
   // Waits until unread data is available (polling mode); false on timeout.
   bool wait(std::chrono::milliseconds timeout) {
-    eprosima::fastrtps::Duration_t d(static_cast<double>(timeout.count()) / 1e3);
+    eprosima::fastrtps::Duration_t d(static_cast<long double>(timeout.count()) / 1e3L);
     return reader_->wait_for_unread_message(d);
   }
 

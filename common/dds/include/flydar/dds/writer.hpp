@@ -60,7 +60,7 @@ class Writer {
   }
   // Waits until every matched reliable reader acknowledged what was written; false on timeout.
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) {
-    eprosima::fastrtps::Duration_t d(static_cast<double>(timeout.count()) / 1e3);
+    eprosima::fastrtps::Duration_t d(static_cast<long double>(timeout.count()) / 1e3L);
     return writer_->wait_for_acknowledgments(d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
   std::uint64_t written() const { return written_.load(); }

@@ -210,7 +210,10 @@ TEST(FoxgloveMessages, NonFiniteAndNegativeValuesStayValidJson) {
   EXPECT_EQ(j["rate_std_hz"], 0.0);
   HealthSample h;
   h.service = "bad\xFFutf8";
-  EXPECT_NO_THROW(json::parse(encode_health(h)));
+  EXPECT_NO_THROW({
+    const json parsed = json::parse(encode_health(h));
+    EXPECT_TRUE(parsed.is_object());
+  });
 }
 
 TEST(FoxgloveMessages, TrajectoryIsThinnedKeepingTheNewest) {
