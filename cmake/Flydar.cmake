@@ -14,7 +14,7 @@ function(flydar_target_warnings target)
     # GCC 12 under -fsanitize=address at -O1 reports std::vector fills as overflowing
     # (-Wstringop-overflow) and std::regex's internal std::function as maybe uninitialised: known
     # false positives of the instrumented code (clang, the fuzz build, has neither). The plain
-    # build (CI's main stage) keeps both.
+    # build (tools/test.sh main stage) keeps both.
     target_compile_options(${target} PRIVATE -Wno-stringop-overflow -Wno-maybe-uninitialized)
   endif()
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -69,7 +69,7 @@ run_binaries() {
 # dependencies, the executables they start), run them.
 sanitized_build() {
   local dir=$1 sanitizers=$2; shift 2
-  # Warnings are the main stage's job: GCC 12 reports false -Wstringop-overflow under ASan at -O2.
+  # Warnings are the other stages' job (this subset build has no -Werror).
   # -O1 with line tables: the usual sanitizer build (full stack traces, a third faster to compile).
   # (`|| return`: errexit does not apply inside a function called from `if`.)
   cmake -S "$here" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLYDAR_WERROR=OFF \

@@ -39,7 +39,7 @@ if(FLYDAR_BUILD_TESTS)
     # Under ASan every process carries shadow memory and a quarantine of freed blocks (up to
     # 256 MB) and runs 2-4x slower: RSS and CPU say nothing about the real services there. The
     # sanitized run (tools/test.sh asan stage) keeps the loss checks, with limits only a runaway
-    # trips; the real limits hold in the optimised build (the main stage, CI; bench-soak).
+    # trips; the real limits hold in the optimised build (tools/test.sh main stage; bench-soak).
     set(soak_limits --max-cpu-percent 400 --max-rss-mb 1024)
     set(soak_timeout 360)
   endif()

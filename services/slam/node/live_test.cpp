@@ -45,7 +45,7 @@ TEST(SlamLive, PosePerScanAndTransientLocalMapForALateSubscriber) {
 
   const int domain = testing::unique_domain();
   const std::string dir = testing::temp_dir("slam_live");
-  testing::ChildProcess node(testing::bin_path("flydar-slam"), {"--map-out", dir + "/map", "--trajectory-out", dir + "/live.tum", "--log-level", "warn"},
+  testing::ChildProcess node(testing::bin_path("flydar-slam"), {"--map-out", dir + "/map", "--trajectory-out", dir + "/live.tum", "--log-level", "debug"},
                              {{"FLYDAR_DDS_DOMAIN", std::to_string(domain)}});
 
   dds::ParticipantOptions po;
@@ -56,6 +56,11 @@ TEST(SlamLive, PosePerScanAndTransientLocalMapForALateSubscriber) {
   dds::Reader<msg::Pose2DStamped> pose_reader(participant, topics::kPose);
   ASSERT_TRUE(scan_writer.wait_for_matched(1, 15s)) << "flydar-slam did not subscribe flydar/scan\n" << node.stderr_text();
   ASSERT_TRUE(pose_reader.wait_for_matched(1, 10s)) << "flydar-slam did not offer flydar/pose";
+  // Matching is two-sided and flydar/pose is volatile: poses published before the node's writer has
+  // matched this reader are never delivered (seen under load: poses from seq 2). Wait for the
+  // node's side too (its debug log line).
+  ASSERT_TRUE(node.wait_for_stderr("writer " + std::string(topics::kPose) + ": 1 matched reader", 15s))
+      << node.stderr_text();
 
   // Publish with at most 6 scans waiting for their pose (the node's queue holds 32), so a loaded
   // machine slows the test down instead of making the node drop scans.
