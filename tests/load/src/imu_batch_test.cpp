@@ -71,9 +71,15 @@ TEST(ImuBatchPath, GatewayPublishesEverySampleOnBothTopicsIdentically) {
   testing::ChildProcess gateway(testing::bin_path("flydar-imu-gateway"),
                                 {"--device", "udp://127.0.0.1:" + std::to_string(port), "--publish", "both",
                                  "--read-period-ms", "20"},
-                                {{"FLYDAR_DDS_DOMAIN", std::to_string(domain)}, {"FLYDAR_LOG_LEVEL", "warn"}});
+                                {{"FLYDAR_DDS_DOMAIN", std::to_string(domain)}, {"FLYDAR_LOG_LEVEL", "debug"}});
   ASSERT_TRUE(imu.wait_for_matched(1, 20s)) << gateway.stderr_text();
   ASSERT_TRUE(batches.wait_for_matched(1, 20s)) << gateway.stderr_text();
+  // The gateway's side of the matching too (volatile topics: what it publishes before its writers
+  // have matched these readers is never delivered).
+  for (const auto topic : {topics::kImu, topics::kImuBatch}) {
+    ASSERT_TRUE(gateway.wait_for_stderr("writer " + std::string(topic) + ": 1 matched reader", 20s))
+        << gateway.stderr_text();
+  }
 
   auto sender = io::UdpSocket::bind({"127.0.0.1", 0});
   ASSERT_TRUE(sender);
@@ -89,14 +95,14 @@ TEST(ImuBatchPath, GatewayPublishesEverySampleOnBothTopicsIdentically) {
     ASSERT_TRUE(sender->send_to(frame, {"127.0.0.1", port}).ok());
     std::this_thread::sleep_for(1ms);
   }
-  // The sample builder may hold back the first samples while its device clock mapping settles;
-  // what it publishes must be the same on both topics. Wait until both are equal and settled.
+  // Every sample, the same on both topics (before the gateway's writers matched, ~55 of the first
+  // 600 were lost here). Wait until both are complete, equal and settled.
   std::size_t last_n = 0;
   int stable = 0;
   const bool settled = wait_until(
       [&] {
         std::lock_guard lock(mutex);
-        const bool equal = singles.size() == batched.size() && singles.size() >= kSamples * 3 / 4;
+        const bool equal = singles.size() == batched.size() && singles.size() >= kSamples;
         stable = (equal && singles.size() == last_n) ? stable + 1 : 0;
         last_n = singles.size();
         return stable >= 30;  // 300 ms without change
@@ -106,6 +112,7 @@ TEST(ImuBatchPath, GatewayPublishesEverySampleOnBothTopicsIdentically) {
   ASSERT_TRUE(settled) << singles.size() << " on flydar/imu, " << batched.size() << " in batches\n"
                        << gateway.stderr_text();
   ASSERT_EQ(singles.size(), batched.size());
+  EXPECT_EQ(singles.size(), static_cast<std::size_t>(kSamples));
   for (std::size_t i = 0; i < singles.size(); ++i) {
     EXPECT_EQ(singles[i].seq(), batched[i].seq()) << i;
     EXPECT_EQ(singles[i].device_time_us(), batched[i].device_time_us()) << i;
