@@ -16,6 +16,7 @@
 #include "ScanPubSubTypes.h"
 #include "SlamPubSubTypes.h"
 #include "flydar/dds/convert.hpp"
+#include "flydar/dds/match_log.hpp"
 #include "flydar/dds/participant.hpp"
 #include "flydar/dds/reader.hpp"
 #include "flydar/dds/topics.hpp"
@@ -59,7 +60,7 @@ TEST(SlamLive, PosePerScanAndTransientLocalMapForALateSubscriber) {
   // Matching is two-sided and flydar/pose is volatile: poses published before the node's writer has
   // matched this reader are never delivered (seen under load: poses from seq 2). Wait for the
   // node's side too (its debug log line).
-  ASSERT_TRUE(node.wait_for_stderr("writer " + std::string(topics::kPose) + ": 1 matched reader", 15s))
+  ASSERT_TRUE(node.wait_for_stderr(dds::writer_match_line(topics::kPose, 1), 15s))
       << node.stderr_text();
 
   // Publish with at most 6 scans waiting for their pose (the node's queue holds 32), so a loaded

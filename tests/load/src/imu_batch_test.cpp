@@ -16,6 +16,7 @@
 #include "flydar/common/io/udp.hpp"
 #include "flydar/common/time.hpp"
 #include "flydar/dds/convert.hpp"
+#include "flydar/dds/match_log.hpp"
 #include "flydar/dds/participant.hpp"
 #include "flydar/dds/reader.hpp"
 #include "flydar/dds/topics.hpp"
@@ -77,7 +78,7 @@ TEST(ImuBatchPath, GatewayPublishesEverySampleOnBothTopicsIdentically) {
   // The gateway's side of the matching too (volatile topics: what it publishes before its writers
   // have matched these readers is never delivered).
   for (const auto topic : {topics::kImu, topics::kImuBatch}) {
-    ASSERT_TRUE(gateway.wait_for_stderr("writer " + std::string(topic) + ": 1 matched reader", 20s))
+    ASSERT_TRUE(gateway.wait_for_stderr(dds::writer_match_line(topic, 1), 20s))
         << gateway.stderr_text();
   }
 
@@ -178,7 +179,7 @@ std::map<std::uint32_t, Tick> run_estimator(int domain, bool singles, bool batch
   // seen this reader yet, and flydar/rate is volatile, so ticks published before that are never
   // delivered here (under load the estimator can run through every sample first). Wait for the
   // estimator's side too; likewise its readers for the feeder's writers.
-  EXPECT_TRUE(estimator.wait_for_stderr("writer " + std::string(topics::kRate) + ": 1 matched reader", 20s))
+  EXPECT_TRUE(estimator.wait_for_stderr(dds::writer_match_line(topics::kRate, 1), 20s))
       << estimator.stderr_text();
   // Stamps from the next whole second but one: the same tick grid in every run, and ahead of the
   // host clock, so the estimator's ticking on the host clock (after 200 ms without input, e.g. a

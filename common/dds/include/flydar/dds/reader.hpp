@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "flydar/dds/match_log.hpp"
 #include "flydar/dds/participant.hpp"
 #include "flydar/dds/qos.hpp"
 #include "flydar/dds/types.hpp"
@@ -104,7 +105,7 @@ class Reader {
     void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                  const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override {
       matched.store(info.current_count);
-      spdlog::debug("reader {}: {} matched writer(s)", owner->topic_name_, info.current_count);
+      spdlog::debug("{}", reader_match_line(owner->topic_name_, info.current_count));
     }
     void on_sample_lost(eprosima::fastdds::dds::DataReader*, const eprosima::fastdds::dds::SampleLostStatus& s) override {
       lost.store(static_cast<std::uint64_t>(s.total_count));

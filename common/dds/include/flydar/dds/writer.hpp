@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "flydar/dds/match_log.hpp"
 #include "flydar/dds/participant.hpp"
 #include "flydar/dds/qos.hpp"
 #include "flydar/dds/types.hpp"
@@ -76,8 +77,8 @@ class Writer {
                                 const eprosima::fastdds::dds::PublicationMatchedStatus& info) override {
       matched.store(info.current_count);
       // A volatile topic delivers only what is written after this match: tests that must see every
-      // sample from the start wait for this line (FLYDAR_LOG_LEVEL=debug).
-      spdlog::debug("writer {}: {} matched reader(s)", *topic, info.current_count);
+      // sample from the start wait for this line (match_log.hpp).
+      spdlog::debug("{}", writer_match_line(*topic, info.current_count));
     }
   };
   Participant& participant_;
