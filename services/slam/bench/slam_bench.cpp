@@ -111,10 +111,12 @@ void run_child(const Dataset& d, const std::string& dir, bool odometry, const sl
     const std::string stem = out_dir + "/" + d.name + (odometry ? "-odom" : "-noodom");
     slam::write_tum(stem + ".tum", r.trajectory);
     const auto map = s.map();
-    auto image = slam::render_map(map, 1);
+    // At most 4096 pixels a side (a diverged run's map can be hundreds of metres across).
+    constexpr int kMaxSidePx = 4096;
+    auto image = slam::render_map_within(map, kMaxSidePx);
     std::vector<slam::Rigid2> path;
     for (const auto& p : r.trajectory) path.push_back(p.pose);
-    slam::draw_path(image, map, 1, path, {220, 30, 30});
+    slam::draw_path(image, map, 1.0 / slam::cells_per_pixel(map, kMaxSidePx), path, {220, 30, 30});
     slam::write_png(stem + ".png", image);
   }
   const std::string text = o.str();

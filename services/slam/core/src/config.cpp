@@ -28,6 +28,7 @@ void load_slam_config(ConfigMap& m, SlamConfig& c) {
       .get("velocity_burst_s", c.velocity_burst_s, 0.0, 1e3)
       .get("velocity_time_ratio_max", c.velocity_time_ratio_max, 1.0, 1e3)
       .get("velocity_gain", c.velocity_gain, 0.0, 2.0)
+      .get("velocity_median_scans", c.velocity_median_scans, 0, 100)
       .get("odometry_max_disagreement_m", c.odometry_max_disagreement_m, 0.0, 1e3)
       .get("odometry_max_disagreement_rad", c.odometry_max_disagreement_rad, 0.0, 7.0)
       .get("odometry_disagreement_prior_scale", c.odometry_disagreement_prior_scale, 0.0, 1e3)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "flydar/slam/map_io.hpp"
 #include "flydar/slam/range_inserter.hpp"
 
 namespace flydar::slam {
@@ -91,6 +92,38 @@ TEST(RangeInserter, HitsAndFreeSpaceOncePerScan) {
   const auto up = grid.cell_of({0.0f, 1.0f});
   EXPECT_NEAR(grid.probability(up.x(), up.y()), 0.49f, 1e-3f);
   for (auto v : grid.values()) EXPECT_LT(v, kUpdateMarker);  // markers cleared
+}
+
+}  // namespace
+}  // namespace flydar::slam
+
+namespace flydar::slam {
+namespace {
+
+TEST(MapPicture, LargeMapsAreReducedKeepingOccupiedCells) {
+  OccupancyMap map;
+  map.resolution_m = 0.05;
+  map.width = 9000;
+  map.height = 4;
+  map.data.assign(static_cast<std::size_t>(map.width) * map.height, 0);  // free
+  map.data[static_cast<std::size_t>(1) * map.width + 8999] = 100;        // one wall cell
+  for (int x = 0; x < 3; ++x) map.data[static_cast<std::size_t>(3) * map.width + x] = -1;  // an unknown block
+  map.data[0] = -1;  // one unknown cell among free ones
+  EXPECT_EQ(cells_per_pixel(map, 4096), 3);
+  const RgbImage img = render_map_within(map, 4096);
+  EXPECT_EQ(img.width, 3000);
+  EXPECT_EQ(img.height, 2);
+  auto pixel = [&](int x, int y) { return img.pixels[(static_cast<std::size_t>(y) * img.width + x) * 3]; };
+  EXPECT_EQ(pixel(2999, 1), 0);    // the block with the wall cell is black (row 0 of the picture is the top)
+  EXPECT_EQ(pixel(2998, 1), 255);  // free
+  EXPECT_EQ(pixel(0, 1), 255);     // a block of free cells and one unknown shows free
+  EXPECT_EQ(pixel(0, 0), 200);     // a block of unknown cells shows unknown
+  EXPECT_EQ(pixel(1, 0), 255);
+  // A map that fits is drawn cell for cell, as render_map.
+  map.width = 100;
+  map.data.resize(400);
+  EXPECT_EQ(cells_per_pixel(map, 4096), 1);
+  EXPECT_EQ(render_map_within(map, 4096).pixels, render_map(map).pixels);
 }
 
 }  // namespace

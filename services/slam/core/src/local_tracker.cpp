@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "flydar/common/time.hpp"
 #include "flydar/slam/fast_matcher.hpp"
@@ -20,28 +21,49 @@ PointCloud transform(const Rigid2& T, const PointCloud& points) {
 
 }  // namespace
 
+Rigid2 median_motion(const std::vector<Rigid2>& poses) {
+  std::vector<double> xs, ys, ts;
+  for (std::size_t i = 0; i + 1 < poses.size(); ++i) {
+    const Rigid2 d = poses[i].inverse() * poses[i + 1];
+    xs.push_back(d.x);
+    ys.push_back(d.y);
+    ts.push_back(d.theta);
+  }
+  const auto median = [](std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    const auto mid = static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), v.begin() + mid, v.end());
+    const double upper = v[static_cast<std::size_t>(mid)];
+    if (v.size() % 2 == 1) return upper;
+    return 0.5 * (*std::max_element(v.begin(), v.begin() + mid) + upper);
+  };
+  return Rigid2{median(xs), median(ys), median(ts)};
+}
+
 LocalTracker::LocalTracker(const SlamConfig& config)
     : config_(config),
       submaps_(config.resolution_m, config.scans_per_submap, static_cast<float>(config.hit_probability),
                static_cast<float>(config.miss_probability)) {}
 
-std::optional<std::size_t> LocalTracker::velocity_window(std::int64_t stamp_ns) const {
-  if (config_.velocity_scans <= 0 || history_.size() < 2) return std::nullopt;
+std::optional<std::size_t> LocalTracker::velocity_window(std::int64_t stamp_ns, int scans) const {
+  if (scans <= 0 || history_.size() < 2) return std::nullopt;
   const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
   if (dt > config_.velocity_max_gap_s) return std::nullopt;
-  const std::size_t k = std::min(history_.size() - 1, static_cast<std::size_t>(config_.velocity_scans));
+  const std::size_t k = std::min(history_.size() - 1, static_cast<std::size_t>(scans));
   const std::size_t first = history_.size() - 1 - k;
   const double span = ns_to_s(last_stamp_ns_ - history_[first].first);
   if (span > config_.velocity_max_gap_s * static_cast<double>(k)) return std::nullopt;
   return first;
 }
 
-std::optional<Rigid2> LocalTracker::extrapolate(std::int64_t stamp_ns) const {
+std::optional<Rigid2> LocalTracker::extrapolate(std::int64_t stamp_ns, bool timed_scan) const {
   // Constant velocity: the mean motion between consecutive scans over the last `velocity_scans`
   // scans, per scan (some logs stamp their scans in bursts, Intel: several a millisecond apart then
   // a gap, while the scans themselves come at a steady rate), or with `velocity_per_time` per
   // elapsed time when the stamps are regular. No extrapolation across a gap in the data.
-  const std::optional<std::size_t> window = velocity_window(stamp_ns);
+  const bool median = config_.velocity_median_scans > 0 && !timed_scan;
+  const std::optional<std::size_t> window =
+      velocity_window(stamp_ns, median ? config_.velocity_median_scans : config_.velocity_scans);
   if (!window) return std::nullopt;
   const std::size_t first = *window;
   const std::size_t k = history_.size() - 1 - first;
@@ -60,23 +82,33 @@ std::optional<Rigid2> LocalTracker::extrapolate(std::int64_t stamp_ns) const {
     }
   }
   f *= config_.velocity_gain;
+  if (median) {
+    // Per scan, robust: the median of the scan-to-scan motions (f * k: the elapsed-time ratio and
+    // the gain, as for the mean).
+    std::vector<Rigid2> poses;
+    for (std::size_t i = first; i < history_.size(); ++i) poses.push_back(history_[i].second);
+    const Rigid2 m = median_motion(poses);
+    const double g = f * static_cast<double>(k);
+    return last_pose_ * Rigid2{m.x * g, m.y * g, m.theta * g};
+  }
   const Rigid2 delta = history_[first].second.inverse() * last_pose_;
   return last_pose_ * Rigid2{delta.x * f, delta.y * f, delta.theta * f};
 }
 
 std::optional<Twist2> LocalTracker::velocity(std::int64_t stamp_ns) const {
-  const std::optional<std::size_t> window = velocity_window(stamp_ns);
+  const std::optional<std::size_t> window = velocity_window(stamp_ns, config_.velocity_scans);
   if (!window) return std::nullopt;
   const double span = ns_to_s(last_stamp_ns_ - history_[*window].first);
   if (span <= 0.0) return std::nullopt;
   return twist_between(history_[*window].second, last_pose_, span);
 }
 
-LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const {
+LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry,
+                                               bool timed_scan) const {
   Prediction p;
   p.search.min_angular_step_rad = config_.correlative_min_angular_step_rad;
   p.search.min_score = kMinProbability;
-  const std::optional<Rigid2> extrapolation = have_pose_ ? extrapolate(stamp_ns) : std::nullopt;
+  const std::optional<Rigid2> extrapolation = have_pose_ ? extrapolate(stamp_ns, timed_scan) : std::nullopt;
   const Rigid2 extrapolated = extrapolation ? *extrapolation : (have_pose_ ? last_pose_ : Rigid2::identity());
   double odometry_gap_m = 0.0;
   if (have_pose_ && odometry && last_odometry_) {
@@ -141,11 +173,12 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
     result.reject_reason = "too_few_points";
     return result;
   }
-  const Prediction predicted = predict(stamp_ns, odometry);
+  const bool has_times = !data.return_times_s.empty() || !data.miss_times_s.empty();
+  const Prediction predicted = predict(stamp_ns, odometry, has_times);
   const Rigid2& prediction = predicted.pose;
   Rigid2 pose = prediction;
   // De-skew with the velocity so far (scans with per-point times only).
-  const bool timed = config_.deskew && (!data.return_times_s.empty() || !data.miss_times_s.empty());
+  const bool timed = config_.deskew && has_times;
   const std::optional<Twist2> twist = timed && have_pose_ ? velocity(stamp_ns) : std::nullopt;
   RangeData deskewed;
   if (twist) deskewed = deskew(data, *twist);
@@ -196,7 +229,8 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   result.odometry_distrusted = predicted.odometry_distrusted;
 
   history_.emplace_back(stamp_ns, pose);
-  while (history_.size() > static_cast<std::size_t>(std::max(config_.velocity_scans, 1)) + 1) history_.pop_front();
+  const int kept = std::max({config_.velocity_scans, config_.velocity_median_scans, 1});
+  while (history_.size() > static_cast<std::size_t>(kept) + 1) history_.pop_front();
   last_stamp_ns_ = stamp_ns;
   last_pose_ = pose;
   last_odometry_ = odometry;

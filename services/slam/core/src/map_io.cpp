@@ -2,6 +2,7 @@
 
 #include <png.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -42,6 +43,43 @@ void write_map_pgm_yaml(const std::string& prefix, const OccupancyMap& map) {
   if (std::fclose(y) != 0) throw std::runtime_error("cannot write map '" + yaml + "'");
 }
 
+namespace {
+
+std::array<std::uint8_t, 3> cell_color(int v) {
+  if (v < 0) return {200, 205, 215};
+  const auto g = static_cast<std::uint8_t>(std::lround(255.0 - 2.55 * v));
+  return {g, g, g};
+}
+
+}  // namespace
+
+int cells_per_pixel(const OccupancyMap& map, int max_side_px) {
+  const int side = std::max(map.width, map.height);
+  if (max_side_px <= 0 || side <= max_side_px) return 1;
+  return (side + max_side_px - 1) / max_side_px;
+}
+
+RgbImage render_map_within(const OccupancyMap& map, int max_side_px) {
+  const int step = cells_per_pixel(map, max_side_px);
+  if (step == 1) return render_map(map, 1);
+  RgbImage img;
+  img.width = (map.width + step - 1) / step;
+  img.height = (map.height + step - 1) / step;
+  img.pixels.assign(static_cast<std::size_t>(img.width) * img.height * 3, 0);
+  for (int py = 0; py < img.height; ++py) {
+    for (int px = 0; px < img.width; ++px) {
+      int v = -1;  // the most occupied known cell of the block
+      for (int y = py * step; y < std::min((py + 1) * step, map.height); ++y) {
+        for (int x = px * step; x < std::min((px + 1) * step, map.width); ++x) {
+          v = std::max(v, static_cast<int>(map.data[static_cast<std::size_t>(y) * map.width + x]));
+        }
+      }
+      img.set(px, img.height - 1 - py, cell_color(v));
+    }
+  }
+  return img;
+}
+
 RgbImage render_map(const OccupancyMap& map, int scale) {
   RgbImage img;
   img.width = map.width * scale;
@@ -49,10 +87,7 @@ RgbImage render_map(const OccupancyMap& map, int scale) {
   img.pixels.assign(static_cast<std::size_t>(img.width) * img.height * 3, 0);
   for (int y = 0; y < map.height; ++y) {
     for (int x = 0; x < map.width; ++x) {
-      const int v = map.data[static_cast<std::size_t>(y) * map.width + x];
-      const auto g = static_cast<std::uint8_t>(v < 0 ? 200 : std::lround(255.0 - 2.55 * v));
-      const std::array<std::uint8_t, 3> c = v < 0 ? std::array<std::uint8_t, 3>{200, 205, 215}
-                                                  : std::array<std::uint8_t, 3>{g, g, g};
+      const std::array<std::uint8_t, 3> c = cell_color(map.data[static_cast<std::size_t>(y) * map.width + x]);
       for (int dy = 0; dy < scale; ++dy) {
         for (int dx = 0; dx < scale; ++dx) img.set(x * scale + dx, (map.height - 1 - y) * scale + dy, c);
       }
@@ -61,11 +96,11 @@ RgbImage render_map(const OccupancyMap& map, int scale) {
   return img;
 }
 
-void draw_path(RgbImage& image, const OccupancyMap& map, int scale, const std::vector<Rigid2>& poses,
+void draw_path(RgbImage& image, const OccupancyMap& map, double pixels_per_cell, const std::vector<Rigid2>& poses,
                std::array<std::uint8_t, 3> color) {
   auto to_px = [&](const Rigid2& p) {
-    return Eigen::Vector2d((p.x - map.origin_x_m) / map.resolution_m * scale,
-                           image.height - (p.y - map.origin_y_m) / map.resolution_m * scale);
+    return Eigen::Vector2d((p.x - map.origin_x_m) / map.resolution_m * pixels_per_cell,
+                           image.height - (p.y - map.origin_y_m) / map.resolution_m * pixels_per_cell);
   };
   for (std::size_t i = 1; i < poses.size(); ++i) {
     const Eigen::Vector2d a = to_px(poses[i - 1]), b = to_px(poses[i]);

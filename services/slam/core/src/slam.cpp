@@ -116,9 +116,18 @@ OccupancyMap Slam::map(double resolution_m) const {
     for (const auto& p : returns[i]) bounds.extend(p.cast<double>());
     for (const auto& p : misses[i]) bounds.extend(p.cast<double>());
   }
-  const Eigen::Vector2d center = bounds.isEmpty() ? Eigen::Vector2d(0.0, 0.0) : Eigen::Vector2d(bounds.center());
-  const double extent = bounds.isEmpty() ? 0.0 : bounds.sizes().maxCoeff();
-  ProbabilityGrid grid(res, center, static_cast<int>(std::ceil(extent / res)) + 8);
+  // A rectangle of cells with a margin of 4 around the points, its corner on a multiple of the
+  // resolution (a square of the longer side would cost up to twice the memory on long buildings).
+  if (bounds.isEmpty()) bounds.extend(Eigen::Vector2d(0.0, 0.0));
+  const Eigen::Vector2d origin =
+      (Eigen::Vector2d(std::floor(bounds.min().x() / res), std::floor(bounds.min().y() / res)).array() - 4.0).matrix() *
+      res;
+  const int width = static_cast<int>(std::ceil((bounds.max().x() - origin.x()) / res)) + 5;
+  const int height = static_cast<int>(std::ceil((bounds.max().y() - origin.y()) / res)) + 5;
+  ProbabilityGrid grid(res, origin, width, height, ProbabilityGrid::Box{0, 0, width - 1, height - 1},
+                       std::vector<std::uint16_t>(static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
+                                                  kUnknownValue),
+                       ProbabilityGrid::Box{});
   const RangeInserter inserter(static_cast<float>(config_.hit_probability),
                                static_cast<float>(config_.miss_probability));
   for (std::size_t i = 0; i < nodes.size(); ++i) {

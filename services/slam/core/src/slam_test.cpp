@@ -11,6 +11,7 @@
 
 #include "flydar/common/time.hpp"
 #include "flydar/slam/deskew.hpp"
+#include "flydar/slam/local_tracker.hpp"
 
 #include "test_world.hpp"
 
@@ -50,6 +51,7 @@ struct RoomOptions {
   double loop_matcher_cache_mb = SlamConfig{}.loop_matcher_cache_mb;
   bool moving = false;
   bool deskew = true;
+  int velocity_median_scans = SlamConfig{}.velocity_median_scans;
 };
 
 RoomRun run_room(const RoomOptions& options) {
@@ -66,6 +68,7 @@ RoomRun run_room(const RoomOptions& options) {
   config.optimize_every_n_nodes = 40;
   config.loop_matcher_cache_mb = options.loop_matcher_cache_mb;
   config.deskew = options.deskew;
+  config.velocity_median_scans = options.velocity_median_scans;
   Slam slam(config);
   constexpr std::int64_t kPeriodNs = 172'000'000;  // 5.8 Hz
   std::int64_t t = 1'000'000'000;
@@ -247,6 +250,60 @@ TEST(Slam, TrajectoryHasOnePosePerAcceptedScanWithItsStamp) {
   const auto t = slam.trajectory();
   ASSERT_EQ(t.size(), 5u);
   for (int i = 0; i < 5; ++i) EXPECT_EQ(t[static_cast<std::size_t>(i)].stamp_ns, 1'000'000'000 + i * 100'000'000LL);
+}
+
+// Poses 0.1 m apart along a turning path (0.05 rad a step), in the frame of the first.
+std::vector<Rigid2> turning_path(int n) {
+  std::vector<Rigid2> poses{Rigid2::identity()};
+  for (int i = 1; i < n; ++i) poses.push_back(poses.back() * Rigid2{0.1, 0.0, 0.05});
+  return poses;
+}
+
+TEST(MedianMotion, IsTheMotionPerScanOfASteadyPath) {
+  const Rigid2 m = median_motion(turning_path(8));
+  EXPECT_NEAR(m.x, 0.1, 1e-12);
+  EXPECT_NEAR(m.y, 0.0, 1e-12);
+  EXPECT_NEAR(m.theta, 0.05, 1e-12);
+  const Rigid2 none = median_motion({Rigid2{1.0, 2.0, 0.3}});
+  EXPECT_EQ(none.x, 0.0);
+  EXPECT_EQ(none.theta, 0.0);
+}
+
+TEST(MedianMotion, IgnoresAScanLoggedOutOfOrder) {
+  // Intel's log: one scan from 0.7 m further on, then the path goes on from where it was. The mean
+  // motion over the window (first to last pose) counts the jump; the median does not.
+  std::vector<Rigid2> poses = turning_path(8);
+  poses[3] = poses[3] * Rigid2{0.7, 0.0, 0.0};
+  const Rigid2 m = median_motion(poses);
+  EXPECT_NEAR(m.x, 0.1, 1e-9);
+  EXPECT_NEAR(m.theta, 0.05, 1e-9);
+  // Out of order at the start of the window: the mean per scan is off by 0.7 / 7 m.
+  std::vector<Rigid2> early = turning_path(8);
+  early[0] = early[0] * Rigid2{-0.7, 0.0, 0.0};
+  const Rigid2 mean_delta = early.front().inverse() * early.back();
+  EXPECT_GT(std::abs(mean_delta.norm() / 7.0 - 0.1), 0.05);
+  const Rigid2 robust = median_motion(early);
+  EXPECT_NEAR(robust.x, 0.1, 1e-9);
+  EXPECT_NEAR(robust.y, 0.0, 1e-9);
+}
+
+TEST(MedianMotion, EvenCountsTakeTheMeanOfTheMiddleTwo) {
+  const std::vector<Rigid2> poses{Rigid2::identity(), Rigid2{0.1, 0.0, 0.0}, Rigid2{0.3, 0.0, 0.0}};
+  EXPECT_NEAR(median_motion(poses).x, 0.15, 1e-12);
+}
+
+TEST(Slam, MeanExtrapolationAlsoMapsTheRoom) {
+  // The default extrapolates with the median motion (velocity_median_scans); the mean over
+  // velocity_scans, the setting before, still works.
+  ASSERT_GT(SlamConfig{}.velocity_median_scans, 0);
+  RoomOptions options;
+  options.velocity_median_scans = 0;
+  const RoomRun run = run_room(options);
+  const auto [rms, worst] = position_error(run);
+  std::printf("simulated room, mean extrapolation: position error RMS %.4f m, max %.4f m\n", rms, worst);
+  EXPECT_LT(rms, 0.05);
+  EXPECT_LT(worst, 0.25);
+  EXPECT_GT(run.counters.loop_closures, 0u);
 }
 
 TEST(SlamConfig, ShippedFileLoadsAndUnknownKeysAreRejected) {

@@ -45,6 +45,14 @@ struct SlamConfig {
   double velocity_burst_s = 0.02;
   double velocity_time_ratio_max = 3.0;
   double velocity_gain = 1.0;  // the extrapolated motion is scaled by this (< 1 damps a runaway)
+  // > 0: for scans without per-point times (the public logs), the extrapolated motion per scan is
+  // the component-wise median of the last this many scan-to-scan motions (each in the frame of its
+  // first pose) instead of the mean over `velocity_scans`: a scan logged out of order (Intel: 0.7 m
+  // ahead, then back) or one wrong match does not set the motion predicted for the next scans.
+  // Scans with point times (Flydar's, assembled in order) keep the mean, the velocity their
+  // de-skew uses: the median lags a turn by half its window, and a prediction that disagrees with
+  // the de-skew velocity stalled the moving-room test (README, round 6). 0: the mean for all.
+  int velocity_median_scans = 7;
   // Scans with per-point times (Flydar: one revolution, ~0.17 s) are de-skewed to the sensor frame
   // at their stamp with the constant velocity of the last `velocity_scans` matched poses
   // (deskew.hpp); then, `deskew_refinements` times, again with the velocity from the previous pose

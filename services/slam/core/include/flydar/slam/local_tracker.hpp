@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "flydar/slam/config.hpp"
 #include "flydar/slam/deskew.hpp"
@@ -35,6 +36,10 @@ struct LocalResult {
   std::optional<NodeInfo> node;
 };
 
+// Component-wise median of the motions between consecutive poses, each in the frame of its first
+// pose (x, y, theta separately; even counts: the mean of the middle two). Identity for < 2 poses.
+Rigid2 median_motion(const std::vector<Rigid2>& poses);
+
 class LocalTracker {
  public:
   explicit LocalTracker(const SlamConfig& config);
@@ -51,13 +56,15 @@ class LocalTracker {
     bool trusted_odometry = false;
     bool odometry_distrusted = false;
   };
-  Prediction predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry) const;
+  // `timed_scan`: the scan has per-point times (velocity_median_scans applies only to scans without).
+  Prediction predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry, bool timed_scan) const;
   // Constant-velocity extrapolation; nullopt when there is none (too few scans, a gap in the data).
-  std::optional<Rigid2> extrapolate(std::int64_t stamp_ns) const;
+  std::optional<Rigid2> extrapolate(std::int64_t stamp_ns, bool timed_scan) const;
   // The same constant velocity per second, for the de-skew (nullopt in the same cases).
   std::optional<Twist2> velocity(std::int64_t stamp_ns) const;
   // Poses of the history used for the velocity: the first index, nullopt when there is none.
-  std::optional<std::size_t> velocity_window(std::int64_t stamp_ns) const;
+  // `scans`: how many scan-to-scan motions the window spans at most.
+  std::optional<std::size_t> velocity_window(std::int64_t stamp_ns, int scans) const;
   bool motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const;
   const FastMatcher& target_matcher(const Submap& target);
 
@@ -67,7 +74,7 @@ class LocalTracker {
   std::int64_t last_stamp_ns_ = 0;
   Rigid2 last_pose_;
   std::optional<Rigid2> last_odometry_;
-  std::deque<std::pair<std::int64_t, Rigid2>> history_;  // last velocity_scans + 1 poses
+  std::deque<std::pair<std::int64_t, Rigid2>> history_;  // last max(velocity_scans, velocity_median_scans) + 1 poses
   bool have_node_ = false;
   std::int64_t node_stamp_ns_ = 0;
   Rigid2 node_pose_;

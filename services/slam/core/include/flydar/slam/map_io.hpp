@@ -21,8 +21,14 @@ struct RgbImage {
 void write_map_pgm_yaml(const std::string& prefix, const OccupancyMap& map);
 // The map as a grey picture (white free, black occupied, grey unknown), `scale` pixels per cell.
 RgbImage render_map(const OccupancyMap& map, int scale = 1);
-// Draws a polyline of positions (m, map frame) onto a picture made by render_map.
-void draw_path(RgbImage& image, const OccupancyMap& map, int scale, const std::vector<Rigid2>& poses,
+// The same with at most `max_side_px` pixels on the longer side: one pixel per block of
+// `cells_per_pixel(map, max_side_px)` x that many cells, showing the block's most occupied known cell
+// (a diverged run's map can span hundreds of metres: 8742 x 7503 cells were 197 MB of RGB).
+int cells_per_pixel(const OccupancyMap& map, int max_side_px);
+RgbImage render_map_within(const OccupancyMap& map, int max_side_px);
+// Draws a polyline of positions (m, map frame) onto a picture of the map at `pixels_per_cell`
+// (render_map: its scale; render_map_within: 1 / cells_per_pixel).
+void draw_path(RgbImage& image, const OccupancyMap& map, double pixels_per_cell, const std::vector<Rigid2>& poses,
                std::array<std::uint8_t, 3> color);
 void write_png(const std::string& path, const RgbImage& image);
 
