@@ -80,7 +80,10 @@ int main(int argc, char** argv) {
       std::vector<slam::Rigid2> path;
       for (const auto& p : result.trajectory) path.push_back(p.pose);
       eval::slam::write_map_picture(map_out + ".png", map, {{path, "trajectory", plot::colors::cycle(1)}}, input);
-      spdlog::info("map: {}.pgm/.yaml/.png ({} x {} cells)", map_out, map.width, map.height);
+      spdlog::info("map: {}.pgm/.yaml/.png ({} x {} cells of {} m)", map_out, map.width, map.height, map.resolution_m);
+      if (map.resolution_m > config.resolution_m * 1.0001)
+        spdlog::warn("the map spans more than map_max_cells ({:.0f}) at {} m: written at {} m", config.map_max_cells,
+                     config.resolution_m, map.resolution_m);
     }
     return 0;
   });

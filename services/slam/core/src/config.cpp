@@ -70,6 +70,7 @@ void load_slam_config(ConfigMap& m, SlamConfig& c) {
       .get("local_rotation_weight", c.local_rotation_weight, 0.0, 1e12)
       .get("odometry_translation_weight", c.odometry_translation_weight, 0.0, 1e12)
       .get("odometry_rotation_weight", c.odometry_rotation_weight, 0.0, 1e12)
+      .get("map_max_cells", c.map_max_cells, 1e4, 1e10)
       .get("use_odometry", c.use_odometry);
 }
 

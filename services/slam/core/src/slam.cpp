@@ -101,7 +101,7 @@ std::vector<TrajectoryPose> Slam::trajectory() const {
 }
 
 OccupancyMap Slam::map(double resolution_m) const {
-  const double res = resolution_m > 0.0 ? resolution_m : config_.resolution_m;
+  double res = resolution_m > 0.0 ? resolution_m : config_.resolution_m;
   const auto& nodes = graph_.nodes();
   // Sized once to the bounds of every point (growing by doubling could need four times the memory).
   Eigen::AlignedBox2d bounds;
@@ -116,14 +116,23 @@ OccupancyMap Slam::map(double resolution_m) const {
     for (const auto& p : returns[i]) bounds.extend(p.cast<double>());
     for (const auto& p : misses[i]) bounds.extend(p.cast<double>());
   }
-  // A rectangle of cells with a margin of 4 around the points, its corner on a multiple of the
-  // resolution (a square of the longer side would cost up to twice the memory on long buildings).
   if (bounds.isEmpty()) bounds.extend(Eigen::Vector2d(0.0, 0.0));
-  const Eigen::Vector2d origin =
-      (Eigen::Vector2d(std::floor(bounds.min().x() / res), std::floor(bounds.min().y() / res)).array() - 4.0).matrix() *
-      res;
-  const int width = static_cast<int>(std::ceil((bounds.max().x() - origin.x()) / res)) + 5;
-  const int height = static_cast<int>(std::ceil((bounds.max().y() - origin.y()) / res)) + 5;
+  // A rectangle of cells at resolution r, a margin of 4 around the points, the corner on a multiple
+  // of r (grids of one resolution share cell edges; a square of the longer side would cost up to
+  // twice the memory on long buildings). Coarsened by whole factors to fit map_max_cells.
+  const auto corner = [&](double r) {
+    return Eigen::Vector2d((std::floor(bounds.min().x() / r) - 4.0) * r, (std::floor(bounds.min().y() / r) - 4.0) * r);
+  };
+  const auto cells = [&](double r, int* w, int* h) {
+    const Eigen::Vector2d o = corner(r);
+    *w = static_cast<int>(std::ceil((bounds.max().x() - o.x()) / r)) + 5;
+    *h = static_cast<int>(std::ceil((bounds.max().y() - o.y()) / r)) + 5;
+    return static_cast<double>(*w) * static_cast<double>(*h);
+  };
+  int width = 0, height = 0;
+  const double base = res;
+  for (int k = 2; cells(res, &width, &height) > config_.map_max_cells && k <= 100000; ++k) res = base * k;
+  const Eigen::Vector2d origin = corner(res);
   ProbabilityGrid grid(res, origin, width, height, ProbabilityGrid::Box{0, 0, width - 1, height - 1},
                        std::vector<std::uint16_t>(static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
                                                   kUnknownValue),

@@ -116,6 +116,30 @@ TEST(Slam, MapsASimulatedRoomWithNonUniformScans) {
   EXPECT_LT(run.map.width, 400);
 }
 
+TEST(Slam, MapTooLargeForMapMaxCellsIsDrawnCoarser) {
+  const RoomRun run = run_room({});
+  const std::size_t full_cells = static_cast<std::size_t>(run.map.width) * static_cast<std::size_t>(run.map.height);
+  SlamConfig config;
+  config.map_max_cells = static_cast<double>(full_cells) / 5.0;
+  Slam slam(config);
+  const auto world = test::make_room();
+  std::mt19937 rng(3);
+  std::int64_t t = 1'000'000'000;
+  for (const Rigid2& pose : survey_path(0.1)) {
+    ASSERT_TRUE(slam.add_scan(test::make_scan(world, pose, t, {}, rng)).accepted);
+    t += 172'000'000;
+  }
+  const OccupancyMap coarse = slam.map();
+  EXPECT_LE(static_cast<double>(coarse.width) * coarse.height, config.map_max_cells);
+  // 1/5 of the cells: every third cell edge (a factor of 2 leaves 1/4 plus the margins: too many).
+  EXPECT_NEAR(coarse.resolution_m, 3 * config.resolution_m, 1e-12);
+  EXPECT_NEAR(run.map.resolution_m, config.resolution_m, 1e-12);
+  // The same place: walls in the coarse map where the fine map has them.
+  int occupied = 0;
+  for (auto v : coarse.data) occupied += v > 65;
+  EXPECT_GT(occupied, 100);
+}
+
 TEST(Slam, BoundedLoopMatcherCacheRebuildsAndGivesTheSameResult) {
   // Cache of 0 MB: only the grids in use are kept, every other search rebuilds them. The result
   // must be identical (the grids are a pure function of the finished submap).

@@ -122,6 +122,12 @@ struct SlamConfig {
   double odometry_translation_weight = 50.0;  // consecutive nodes, from odometry (when used)
   double odometry_rotation_weight = 100.0;
 
+  // ---- output
+  // The final map (Slam::map) holds at most this many cells (16 M: 200 m x 200 m at 5 cm); a larger
+  // extent is drawn at the smallest multiple of the resolution that fits (3 bytes a cell while it is
+  // built: a diverged run of the Freiburg hospital spanned 437 m x 375 m, 197 MB at 5 cm).
+  double map_max_cells = 16e6;
+
   // ---- input
   bool use_odometry = false;          // use the scans' odometry (prediction and graph constraints)
 };

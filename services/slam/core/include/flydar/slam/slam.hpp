@@ -63,7 +63,8 @@ class Slam {
   void finish();
   std::vector<TrajectoryPose> trajectory() const;
   // Occupancy map of every node at its optimised pose.
-  OccupancyMap map(double resolution_m = 0.0) const;  // 0: the submap resolution
+  // 0: the submap resolution; coarser when the extent needs more than `map_max_cells` cells.
+  OccupancyMap map(double resolution_m = 0.0) const;
   SlamCounters counters() const;
   const PoseGraph& graph() const { return graph_; }
   std::size_t memory_bytes() const { return graph_.memory_bytes(); }
