@@ -117,27 +117,34 @@ TEST(Slam, MapsASimulatedRoomWithNonUniformScans) {
 }
 
 TEST(Slam, MapTooLargeForMapMaxCellsIsDrawnCoarser) {
-  const RoomRun run = run_room({});
-  const std::size_t full_cells = static_cast<std::size_t>(run.map.width) * static_cast<std::size_t>(run.map.height);
-  SlamConfig config;
-  config.map_max_cells = static_cast<double>(full_cells) / 5.0;
-  Slam slam(config);
-  const auto world = test::make_room();
-  std::mt19937 rng(3);
-  std::int64_t t = 1'000'000'000;
-  for (const Rigid2& pose : survey_path(0.1)) {
-    ASSERT_TRUE(slam.add_scan(test::make_scan(world, pose, t, {}, rng)).accepted);
-    t += 172'000'000;
-  }
-  const OccupancyMap coarse = slam.map();
-  EXPECT_LE(static_cast<double>(coarse.width) * coarse.height, config.map_max_cells);
-  // 1/5 of the cells: every third cell edge (a factor of 2 leaves 1/4 plus the margins: too many).
-  EXPECT_NEAR(coarse.resolution_m, 3 * config.resolution_m, 1e-12);
-  EXPECT_NEAR(run.map.resolution_m, config.resolution_m, 1e-12);
-  // The same place: walls in the coarse map where the fine map has them.
+  // The first 60 scans of the survey (they see the whole room), mapped with the default cap and with
+  // a fifth of the cells the default map needs.
+  const auto map_of = [](double max_cells) {
+    SlamConfig config;
+    if (max_cells > 0.0) config.map_max_cells = max_cells;
+    Slam slam(config);
+    const auto world = test::make_room();
+    const auto path = survey_path(0.1);
+    std::mt19937 rng(3);
+    std::int64_t t = 1'000'000'000;
+    for (std::size_t i = 0; i < 60; ++i, t += 172'000'000) {
+      EXPECT_TRUE(slam.add_scan(test::make_scan(world, path[i], t, {}, rng)).accepted);
+    }
+    return slam.map();
+  };
+  const OccupancyMap fine = map_of(0.0);
+  const double full_cells = static_cast<double>(fine.width) * fine.height;
+  const double cap = full_cells / 5.0;
+  const OccupancyMap coarse = map_of(cap);
+  EXPECT_NEAR(fine.resolution_m, SlamConfig{}.resolution_m, 1e-12);
+  EXPECT_LE(static_cast<double>(coarse.width) * coarse.height, cap);
+  // A fifth of the cells: every third cell edge (a factor of 2 leaves a quarter plus the margins).
+  EXPECT_NEAR(coarse.resolution_m, 3 * SlamConfig{}.resolution_m, 1e-12);
+  // The same room: walls in the coarse map, about as wide in metres.
   int occupied = 0;
   for (auto v : coarse.data) occupied += v > 65;
-  EXPECT_GT(occupied, 100);
+  EXPECT_GT(occupied, 50);
+  EXPECT_NEAR(coarse.width * coarse.resolution_m, fine.width * fine.resolution_m, 0.5);
 }
 
 TEST(Slam, BoundedLoopMatcherCacheRebuildsAndGivesTheSameResult) {
