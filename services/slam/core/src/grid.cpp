@@ -56,6 +56,13 @@ ProbabilityGrid::ProbabilityGrid(double resolution_m, const Eigen::Vector2d& cen
             resolution_m;
 }
 
+ProbabilityGrid::ProbabilityGrid(double resolution_m, const Eigen::Vector2d& origin, int width, int height)
+    : ProbabilityGrid(resolution_m, origin, width, height, Box{0, 0, width - 1, height - 1},
+                      std::vector<std::uint16_t>(static_cast<std::size_t>(std::max(width, 0)) *
+                                                     static_cast<std::size_t>(std::max(height, 0)),
+                                                 kUnknownValue),
+                      Box{}) {}
+
 ProbabilityGrid::ProbabilityGrid(double resolution_m, const Eigen::Vector2d& origin, int width, int height,
                                  const Box& stored, std::vector<std::uint16_t> cells, const Box& known)
     : resolution_(resolution_m),

@@ -94,12 +94,6 @@ TEST(RangeInserter, HitsAndFreeSpaceOncePerScan) {
   for (auto v : grid.values()) EXPECT_LT(v, kUpdateMarker);  // markers cleared
 }
 
-}  // namespace
-}  // namespace flydar::slam
-
-namespace flydar::slam {
-namespace {
-
 TEST(MapPicture, LargeMapsAreReducedKeepingOccupiedCells) {
   OccupancyMap map;
   map.resolution_m = 0.05;

@@ -57,10 +57,11 @@ std::optional<std::size_t> LocalTracker::velocity_window(std::int64_t stamp_ns, 
 }
 
 std::optional<Rigid2> LocalTracker::extrapolate(std::int64_t stamp_ns, bool timed_scan) const {
-  // Constant velocity: the mean motion between consecutive scans over the last `velocity_scans`
-  // scans, per scan (some logs stamp their scans in bursts, Intel: several a millisecond apart then
-  // a gap, while the scans themselves come at a steady rate), or with `velocity_per_time` per
-  // elapsed time when the stamps are regular. No extrapolation across a gap in the data.
+  // Constant velocity per scan (some logs stamp their scans in bursts, Intel: several a millisecond
+  // apart then a gap, while the scans themselves come at a steady rate): for scans without point
+  // times the median motion between consecutive scans over the last `velocity_median_scans`, else
+  // the mean over the last `velocity_scans`; with `velocity_per_time` per elapsed time when the
+  // stamps are regular. No extrapolation across a gap in the data.
   const bool median = config_.velocity_median_scans > 0 && !timed_scan;
   const std::optional<std::size_t> window =
       velocity_window(stamp_ns, median ? config_.velocity_median_scans : config_.velocity_scans);

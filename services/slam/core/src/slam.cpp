@@ -133,10 +133,7 @@ OccupancyMap Slam::map(double resolution_m) const {
   const double base = res;
   for (int k = 2; cells(res, &width, &height) > config_.map_max_cells && k <= 100000; ++k) res = base * k;
   const Eigen::Vector2d origin = corner(res);
-  ProbabilityGrid grid(res, origin, width, height, ProbabilityGrid::Box{0, 0, width - 1, height - 1},
-                       std::vector<std::uint16_t>(static_cast<std::size_t>(width) * static_cast<std::size_t>(height),
-                                                  kUnknownValue),
-                       ProbabilityGrid::Box{});
+  ProbabilityGrid grid(res, origin, width, height);
   const RangeInserter inserter(static_cast<float>(config_.hit_probability),
                                static_cast<float>(config_.miss_probability));
   for (std::size_t i = 0; i < nodes.size(); ++i) {

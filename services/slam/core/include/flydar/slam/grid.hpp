@@ -34,6 +34,8 @@ class ProbabilityGrid {
 
   // A grid of `cells` x `cells` centred on `center` (m).
   ProbabilityGrid(double resolution_m, const Eigen::Vector2d& center, int cells = 128);
+  // An unknown grid of `width` x `height` cells, all stored, with lower corner `origin`.
+  ProbabilityGrid(double resolution_m, const Eigen::Vector2d& origin, int width, int height);
   // A grid of `width` x `height` cells with lower corner `origin`, whose `stored` box holds `cells`
   // (row-major), and known box `known` (as kept by CompactGrid).
   ProbabilityGrid(double resolution_m, const Eigen::Vector2d& origin, int width, int height, const Box& stored,
