@@ -1,7 +1,7 @@
 # Core of the rate estimator: the paper's EKF and the project's own estimator behind one
 # interface, the fixed-tick driver, configuration. No DDS here.
 flydar_add_library(flydar_rate_estimator_core
-  SOURCES src/types.cpp src/estimator.cpp src/paper_ekf.cpp src/iron_calibration.cpp src/mag_timing.cpp
+  SOURCES src/types.cpp src/estimator.cpp src/paper_ekf.cpp src/revolution_mean.cpp src/iron_calibration.cpp src/mag_timing.cpp
           src/centripetal.cpp src/timing_calibrator.cpp src/quadrature_tracker.cpp src/tick_driver.cpp src/config.cpp
   PUBLIC_DEPS flydar_common
   PRIVATE_DEPS Eigen3::Eigen)
@@ -13,7 +13,7 @@ flydar_add_library(flydar_rate_synthetic
   PUBLIC_DEPS flydar_rate_estimator_core flydar_imu_gateway_core)
 
 flydar_add_gtest(rate_estimator_core
-  SOURCES src/mag_timing_test.cpp src/quadrature_tracker_test.cpp src/paper_ekf_test.cpp src/iron_calibration_test.cpp
+  SOURCES src/mag_timing_test.cpp src/quadrature_tracker_test.cpp src/paper_ekf_test.cpp src/revolution_mean_test.cpp src/iron_calibration_test.cpp
           src/tick_driver_test.cpp src/timing_calibrator_test.cpp src/fast_math_test.cpp
   DEPS flydar_rate_estimator_core flydar_rate_synthetic)
 

@@ -7,10 +7,14 @@
 
 namespace flydar::rate {
 
-PaperEkf::PaperEkf(const PaperEkfConfig& config) : config_(config), ts_(1.0 / config.tick_hz) { reset(); }
+PaperEkf::PaperEkf(const PaperEkfConfig& config)
+    : config_(config), ts_(1.0 / config.tick_hz), centre_(config.centre_time_s) {
+  reset();
+}
 
 void PaperEkf::reset() {
-  have_imu_ = have_mag_ = running_ = have_centre_ = spinning_ = false;
+  have_imu_ = have_mag_ = running_ = spinning_ = false;
+  centre_.reset();
   x_[0] = config_.initial_bias_rad_s;
   x_[1] = x_[2] = 0;
   rate_ = 0;
@@ -27,18 +31,12 @@ void PaperEkf::add_screened(const ImuInput& s) {
   if (s.mag_fresh) {
     double mx = s.mag_x, my = s.mag_y;
     if (config_.centre_magnetometer) {
-      if (!have_centre_) {
-        centre_x_ = mx;
-        centre_y_ = my;
-        have_centre_ = true;
-      } else {
-        const double a = std::min(1.0, ns_to_s(s.t_ns - last_mag_ns_) / config_.centre_time_s);
-        centre_x_ += a * (mx - centre_x_);
-        centre_y_ += a * (my - centre_y_);
-      }
-      last_mag_ns_ = s.t_ns;
-      mx -= centre_x_;
-      my -= centre_y_;
+      // The mean over the last revolution at the current rate: the gyro's until the EKF runs.
+      centre_.add(s.t_ns, mx, my);
+      double cx = 0, cy = 0;
+      centre_.mean(running_ ? rate_ : u_, cx, cy);
+      mx -= cx;
+      my -= cy;
     }
     const double norm = std::sqrt(mx * mx + my * my + s.mag_z * s.mag_z);
     if (norm > 0) {
@@ -52,9 +50,10 @@ void PaperEkf::add_screened(const ImuInput& s) {
   }
 }
 
-void PaperEkf::restart(double z) {
+void PaperEkf::restart(double z, double z_previous) {
   running_ = true;
-  x_[1] = x_[2] = z;
+  x_[1] = z;
+  x_[2] = z_previous;
   for (auto& row : p_) row[0] = row[1] = row[2] = 0;
   p_[0][0] = config_.initial_bias_var;
   p_[1][1] = p_[2][2] = config_.r;
@@ -82,12 +81,19 @@ RateOutput PaperEkf::tick(std::int64_t t_ns) {
 
   // Eq. 19: the newest magnetometer sample extrapolated to this tick with the previous rate.
   const double dt = ns_to_s(t_ns - mag_t_ns_);
+  if (!running_) rate_ = u_ + x_[0];  // (re)start: no previous estimate, the gyro and the bias
   const double phase = mag_theta_ + rate_ * dt;
   const double c = std::cos(mag_theta_);
-  const double z = std::abs(c) >= config_.cos_floor ? mag_xn_ * std::cos(phase) / c : mag_r_ * std::cos(phase);
+  const bool use_ratio = std::abs(c) >= config_.cos_floor;
+  const double z = use_ratio ? mag_xn_ * std::cos(phase) / c : mag_r_ * std::cos(phase);
   z_ = z;
   if (!running_) {
-    restart(z);
+    // y_{k-1} is the same sinusoid one tick earlier (eq. 19 at t_k - Ts), not a copy of y_k: a
+    // copy is a phase error the first updates would put into the bias (at 3 Hz, a +-0.4 Hz ring
+    // that takes seconds to decay).
+    const double previous = mag_theta_ + rate_ * (dt - ts_);
+    const double z_previous = use_ratio ? mag_xn_ * std::cos(previous) / c : mag_r_ * std::cos(previous);
+    restart(z, z_previous);
     start_ns_ = t_ns;
   } else {
     // Prediction, eq. 16, and its Jacobian.

@@ -35,6 +35,25 @@ TEST(PaperEkf, RecoversTheRateBeyondGyroSaturationWithTheConsistentSign) {
   EXPECT_TRUE(r.ticks.back().gyro_saturated);
 }
 
+TEST(PaperEkf, HardIronAtRestDoesNotDisturbTheSpinUp) {
+  // Started at rest with a hard-iron offset, spun up to 3 Hz (gyro in range). The centre is the
+  // mean over the last revolution; an exponential running mean started at rest kept the static
+  // reading's offset into the spin, and the bias state rang at the spin frequency by +-0.4 Hz for
+  // seconds (0.13 Hz RMS 2-5 s after the spin-up on the simulated rig).
+  SyntheticConfig c;
+  c.command = {{0.0, 0.0}, {2.0, 3.0}};
+  c.initial_rate_hz = 0.0;
+  c.duration_s = 8;
+  c.hard_x_g = 0.08;
+  c.hard_y_g = -0.05;
+  c.gyro_bias_rad_s = 0.0;
+  const auto run = generate(c);
+  PaperEkf est;
+  const auto r = run_estimator(est, run, 200, 4.0);
+  EXPECT_EQ(r.tracking_fraction, 1.0);
+  EXPECT_LT(r.rms_rate_hz, 0.02);
+}
+
 TEST(PaperEkf, PolarExtrapolationSurvivesItsSingularity) {
   // A magnetometer sample at theta = 90 deg (cos theta = 0, m_x = 0 exactly); eq. 19 as printed
   // (no centring of the magnetometer).
@@ -49,11 +68,12 @@ TEST(PaperEkf, PolarExtrapolationSurvivesItsSingularity) {
   s.mag_z = 0.3;
   s.mag_fresh = true;
   ASSERT_TRUE(est.add(s));
-  est.tick(s.t_ns + 3'000'000);  // the first tick: the previous rate estimate is still 0
-  EXPECT_NEAR(est.last_measurement(), 0.0, 1e-12);
-  // The second extrapolates with the rate of the first, u + x1 = 20 rad/s, over 8 ms.
-  const auto o = est.tick(s.t_ns + 8'000'000);
+  // The first tick (the start) extrapolates with the gyro and the initial bias, 20 rad/s, 3 ms.
+  est.tick(s.t_ns + 3'000'000);
   const double r = 0.3 / std::sqrt(0.18);
+  EXPECT_NEAR(est.last_measurement(), r * std::cos(kPi / 2 + 20.0 * 0.003), 1e-9);
+  // The second with the rate of the first, u + x1 = 20 rad/s, over 8 ms.
+  const auto o = est.tick(s.t_ns + 8'000'000);
   EXPECT_NEAR(est.last_measurement(), r * std::cos(kPi / 2 + 20.0 * 0.008), 1e-9);
   EXPECT_TRUE(std::isfinite(o.rate_rad_s));
   EXPECT_TRUE(std::isfinite(o.heading_rad));

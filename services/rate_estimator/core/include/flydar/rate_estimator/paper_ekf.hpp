@@ -25,9 +25,14 @@
 // The paper's model (eq. 6) takes the magnetometer as calibrated: m_x swings about zero. A
 // magnetometer with hard iron (or motor interference) swings about an offset, which breaks the
 // linear predictor (eq. 12 holds only for a zero-mean sinusoid). With centre_magnetometer (the
-// default) the running mean of m_x and m_y over centre_time_s is removed first: the minimal
-// calibration the paper assumes, and the one deviation from it; set it false for the literal
-// method on raw data.
+// default) the mean of m_x and m_y over the last revolution (at the current rate estimate, the
+// gyro's before the EKF runs; at most centre_time_s) is removed first (revolution_mean.hpp): the
+// minimal calibration the paper assumes, and the one deviation from it; set it false for the
+// literal method on raw data. (An exponential running mean, used before, leaves a ripple at the
+// spin frequency and carries the reading at rest into the spin-up: steady std 2.5x larger.)
+//
+// At a (re)start y_{k-1} is the sinusoid one tick before y_k by eq. 19, extrapolated with the
+// gyro and the bias (the paper does not say how the EKF starts).
 //
 // Beyond the paper (which does not say): it starts once the gyro reads more than start_rate_hz (at
 // rest the magnetometer does not swing and the predictor's frequency is unobservable: started
@@ -36,6 +41,7 @@
 // the bias) when data returns; its heading output is the extrapolated raw magnetometer phase.
 #include "flydar/rate_estimator/estimator.hpp"
 #include "flydar/rate_estimator/north_crossings.hpp"
+#include "flydar/rate_estimator/revolution_mean.hpp"
 
 namespace flydar::rate {
 
@@ -51,9 +57,9 @@ struct PaperEkfConfig {
   double gap_s = 1.0;                // no IMU or magnetometer for this long: lost
   double lock_s = 1.0;               // initialising for this long after a (re)start
   double cos_floor = 0.05;           // see eq. 19 above
-  bool centre_magnetometer = true;   // remove the running mean of m_x, m_y (see above)
+  bool centre_magnetometer = true;   // remove the mean of m_x, m_y over the last revolution
   double start_rate_hz = 1.0;        // the EKF starts when the gyro reads more than this
-  double centre_time_s = 2.0;
+  double centre_time_s = 2.0;        // the longest centring window (a revolution slower than 0.5 Hz)
 };
 
 class PaperEkf final : public Estimator {
@@ -72,7 +78,7 @@ class PaperEkf final : public Estimator {
   void add_screened(const ImuInput& s) override;
 
  private:
-  void restart(double z);
+  void restart(double z, double z_previous);
 
   PaperEkfConfig config_;
   double ts_;
@@ -83,9 +89,7 @@ class PaperEkf final : public Estimator {
   double mag_xn_ = 0, mag_r_ = 0, mag_theta_ = 0;
   bool saturated_ = false;
   bool spinning_ = false;            // the gyro has read more than start_rate_hz
-  bool have_centre_ = false;
-  double centre_x_ = 0, centre_y_ = 0;
-  std::int64_t last_mag_ns_ = 0;
+  RevolutionMean centre_;
   // Filter.
   bool running_ = false;
   std::int64_t start_ns_ = 0;
