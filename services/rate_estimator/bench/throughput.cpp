@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "flydar/rate_estimator/config.hpp"
+#include "flydar/rate_estimator/isa.hpp"
 #include "flydar/rate_estimator/tick_driver.hpp"
 #include "scenarios.hpp"
 
@@ -79,7 +80,8 @@ int main(int argc, char** argv) {
   bench::ScenarioOptions so;
   so.synthetic = true;  // the input does not matter for speed; keep it independent of the simulator
   const auto s = bench::make_scenario("rig", so);
-  std::printf("## Throughput (one core, %zu IMU samples of the rig scenario, median of %d)\n\n", s.samples.size(), repeats);
+  std::printf("## Throughput (one core, %zu IMU samples of the rig scenario, median of %d; estimators built for %s)\n\n",
+              s.samples.size(), repeats, build_isa());
   std::printf("| method | ns per update (sample + tick), CPU | updates/s, CPU | ns per update, wall clock | ns per tick alone, CPU |"
               " ticks/s, CPU |\n|---|---|---|---|---|---|\n");
   Result r[2] = {};

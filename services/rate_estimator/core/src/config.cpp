@@ -1,5 +1,9 @@
 #include "flydar/rate_estimator/config.hpp"
 
+#include <stdexcept>
+
+#include "flydar/rate_estimator/isa.hpp"
+
 namespace flydar::rate {
 
 std::optional<Method> parse_method(const std::string& name) {
@@ -76,6 +80,8 @@ void load(ConfigMap& map, RateEstimatorConfig& c) {
 }
 
 std::unique_ptr<Estimator> make_estimator(const RateEstimatorConfig& c) {
+  std::string why;
+  if (!build_isa_supported(&why)) throw std::runtime_error(why);
   if (c.method == Method::Paper) {
     PaperEkfConfig p = c.paper;
     p.tick_hz = c.tick_hz;

@@ -36,7 +36,7 @@ bool MagTiming::clip(const Event& e) {
   if (n == 0) return false;
   std::size_t m = 0;
   bool full = false;
-  // The new polygon's range of instants for this event comes out on the way (as instant_range).
+  // The new polygon's range of instants for this event comes out on the way.
   double g_lo = std::numeric_limits<double>::infinity(), g_hi = -g_lo;
   auto put = [&](const Vertex& v, double g) {
     g_lo = std::min(g_lo, g);
@@ -91,18 +91,6 @@ bool MagTiming::clip(const Event& e) {
   for (std::size_t i = 0; i < m; ++i) sum += poly_[i].period;
   period_ = sum / static_cast<double>(m);
   return true;
-}
-
-void MagTiming::instant_range(std::int64_t index, double& lo, double& hi) const {
-  const double k = static_cast<double>(index - ref_index_);
-  lo = std::numeric_limits<double>::infinity();
-  hi = -lo;
-  for (std::size_t i = 0; i < nv_; ++i) {
-    const Vertex& v = poly_[i];
-    const double t = v.offset + k * v.period;
-    lo = std::min(lo, t);
-    hi = std::max(hi, t);
-  }
 }
 
 void MagTiming::start_polygon() {
@@ -170,11 +158,11 @@ MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
     return fallback;
   }
 
-  // Number by the grid.
-  double glo = 0, ghi = 0;
-  instant_range(last_index_ + 1, glo, ghi);
+  // Number by the grid: the next instant is a period after the last event's (its range came out of
+  // that event's clip; the polygon's periods agree to far below the IMU interval, so this is
+  // the centre of the range the polygon allows for index last_index_ + 1, without a pass over it).
   const double period = period_s();
-  const double next = 0.5 * (glo + ghi);
+  const double next = 0.5 * (clip_lo_ + clip_hi_) + period;
   const std::int64_t index = last_index_ + 1 + std::max<std::int64_t>(0, std::llround((hi - next) / period - 0.5));
   const Event e{index, lo, hi};
   const double step = period * static_cast<double>(index - last_index_);
@@ -186,8 +174,7 @@ MagTiming::Estimate MagTiming::update(double t_s, bool mag_fresh) {
     return fallback;
   }
   last_index_ = index;
-  glo = clip_lo_;  // instant_range(index) of the clipped polygon
-  ghi = clip_hi_;
+  const double glo = clip_lo_, ghi = clip_hi_;  // the range the clipped polygon allows for index
   Estimate est;
   const double centre = 0.5 * (glo + ghi);
   est.age_s = std::clamp(t_s - centre, -config_.jitter_s, len + config_.jitter_s);

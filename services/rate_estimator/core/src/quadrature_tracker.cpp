@@ -32,19 +32,24 @@ QuadratureTracker::QuadratureTracker(const QuadratureTrackerConfig& config)
   reset();
 }
 
-TimingCalibrator::UnitOf QuadratureTracker::unit_of() const {
-  // The timing calibrator re-computes phases of stored readings with the current iron fit.
-  TimingCalibrator::UnitOf u;
-  u.valid = iron_.valid();
-  u.cx = iron_.centre_x();
-  u.cy = iron_.centre_y();
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j) u.w[i][j] = iron_.matrix(i, j);
-  return u;
+const TimingCalibrator::UnitOf& QuadratureTracker::unit_of() {
+  // The timing calibrator re-computes phases of stored readings with the current iron fit. Built
+  // again only when the fit changed (two calls per sample; the calibrator rarely reads it).
+  if (unit_fits_ != iron_.fits() || unit_.valid != iron_.valid()) {
+    unit_fits_ = iron_.fits();
+    unit_.valid = iron_.valid();
+    unit_.cx = iron_.centre_x();
+    unit_.cy = iron_.centre_y();
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) unit_.w[i][j] = iron_.matrix(i, j);
+  }
+  return unit_;
 }
 
 void QuadratureTracker::reset() {
   iron_.reset();
+  unit_ = {};
+  unit_fits_ = ~std::uint64_t{0};
   timing_.reset();
   centripetal_.reset();
   calib_.reset();
@@ -79,12 +84,12 @@ const QuadratureTracker::Response& QuadratureTracker::response(Response& cache, 
   if (dt != cache.dt) {
     // First-order rate response towards the target c:  w(t+dt) = c + (w - c) beta.
     const double tau = config_.rate_time_constant_s;
-    const double beta = std::exp(-dt / tau);
+    const double gamma = one_minus_exp_neg(dt / tau);  // 1 - beta, beta = exp(-dt / tau)
     cache.dt = dt;
-    cache.f01 = tau * (1.0 - beta);
+    cache.f01 = tau * gamma;
     cache.f02 = dt - cache.f01;
-    cache.f11 = beta;
-    cache.f12 = 1.0 - beta;
+    cache.f11 = 1.0 - gamma;
+    cache.f12 = gamma;
   }
   return cache;
 }
@@ -543,8 +548,8 @@ RateOutput QuadratureTracker::tick(std::int64_t t_ns) {
   // (Not through the prediction's cache: a tick's offset from the last sample is rarely the same twice.)
   const double dt = t - t_;
   const double tau = config_.rate_time_constant_s;
-  const double beta = std::exp(-dt / tau);
-  const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
+  const double gamma = one_minus_exp_neg(dt / tau);  // 1 - exp(-dt / tau)
+  const double f01 = tau * gamma, f02 = dt - f01, f11 = 1.0 - gamma, f12 = gamma;
   const double psi = x_[kPsi] + f01 * x_[kW] + f02 * x_[kC];
   const double w = f11 * x_[kW] + f12 * x_[kC];
   const double var_psi = p_[0][0] + f01 * f01 * p_[1][1] + f02 * f02 * p_[2][2] + 2 * f01 * p_[0][1] +

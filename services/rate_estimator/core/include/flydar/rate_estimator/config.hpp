@@ -23,6 +23,7 @@ struct RateEstimatorConfig {
 // config/rate_estimator.yaml). Does not call finish(): the caller may read more keys.
 void load(ConfigMap& map, RateEstimatorConfig& config);
 
+// Throws std::runtime_error when this CPU cannot run the estimators as built (isa.hpp).
 std::unique_ptr<Estimator> make_estimator(const RateEstimatorConfig& config);
 
 std::optional<Method> parse_method(const std::string& name);

@@ -63,7 +63,6 @@ class MagTiming {
   };
   void start_polygon();
   bool clip(const Event& e);
-  void instant_range(std::int64_t index, double& lo, double& hi) const;
   void restart();
 
   MagTimingConfig config_;

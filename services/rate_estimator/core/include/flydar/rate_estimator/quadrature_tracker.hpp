@@ -132,7 +132,7 @@ class QuadratureTracker final : public Estimator {
     double dt = -1.0, sigma = -1.0;
     double pp = 0, pw = 0, pc = 0, ww = 0, wc = 0, cc = 0, b = 0, d = 0, e = 0, g = 0;
   };
-  TimingCalibrator::UnitOf unit_of() const;
+  const TimingCalibrator::UnitOf& unit_of();
   void predict(double dt);
   // A measurement row: its N non-zero entries (every measurement here has 3 or 4), in increasing
   // state order; N fixed at compile time, so that the update's loops over them unroll.
@@ -159,6 +159,8 @@ class QuadratureTracker final : public Estimator {
 
   QuadratureTrackerConfig config_;
   IronCalibration iron_;
+  TimingCalibrator::UnitOf unit_;            // unit_of(): the iron fit as the calibrator takes it
+  std::uint64_t unit_fits_ = ~std::uint64_t{0};  // ...built at this many fits
   MagTiming timing_;
   CentripetalModel centripetal_;
   TimingCalibrator calib_;
