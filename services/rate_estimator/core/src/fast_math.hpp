@@ -89,15 +89,4 @@ inline double atan2_fast(double y, double x) {
   return std::signbit(y) ? -a : a;
 }
 
-// 1 - exp(-x), for the first-order rate response over one IMU period or tick (x = dt / tau, a
-// few thousandths): its Taylor series through x^11 for 0 <= x <= 1/16 (truncation below 1e-22
-// relative, and no cancellation as in 1 - exp(-x)), the library's expm1 elsewhere.
-inline double one_minus_exp_neg(double x) {
-  if (!(x >= 0.0 && x <= 0.0625)) return -std::expm1(-x);
-  constexpr double c2 = -1.0 / 2, c3 = 1.0 / 6, c4 = -1.0 / 24, c5 = 1.0 / 120, c6 = -1.0 / 720,
-                   c7 = 1.0 / 5040, c8 = -1.0 / 40320, c9 = 1.0 / 362880, c10 = -1.0 / 3628800,
-                   c11 = 1.0 / 39916800;
-  return x * (1.0 + x * (c2 + x * (c3 + x * (c4 + x * (c5 + x * (c6 + x * (c7 + x * (c8 + x * (c9 + x * (c10 + x * c11))))))))));
-}
-
 }  // namespace flydar::rate

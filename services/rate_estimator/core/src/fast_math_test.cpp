@@ -54,19 +54,3 @@ TEST(FastMath, Atan2AgreesWithTheLibraryInEveryOctant) {
 
 }  // namespace
 }  // namespace flydar::rate
-
-TEST(FastMath, OneMinusExpNegAgreesWithTheLibrary) {
-  // Over the series' range (IMU periods and ticks over the rotor's time constant) and beyond it
-  // (the library), relative to -expm1(-x), which does not cancel either.
-  double worst = 0;
-  for (int i = 0; i <= 20000; ++i) {
-    const double x = 0.1 * i / 20000.0 + 1e-9 * (i % 7);
-    const double ref = -std::expm1(-x);
-    const double got = flydar::rate::one_minus_exp_neg(x);
-    if (ref != 0) worst = std::max(worst, std::abs(got - ref) / ref);
-    else EXPECT_EQ(got, 0.0);
-  }
-  EXPECT_LT(worst, 4e-16);
-  EXPECT_DOUBLE_EQ(flydar::rate::one_minus_exp_neg(2.0), 1.0 - std::exp(-2.0));
-  EXPECT_DOUBLE_EQ(flydar::rate::one_minus_exp_neg(-0.5), 1.0 - std::exp(0.5));  // negative: the library
-}

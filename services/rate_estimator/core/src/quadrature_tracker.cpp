@@ -84,12 +84,12 @@ const QuadratureTracker::Response& QuadratureTracker::response(Response& cache, 
   if (dt != cache.dt) {
     // First-order rate response towards the target c:  w(t+dt) = c + (w - c) beta.
     const double tau = config_.rate_time_constant_s;
-    const double gamma = one_minus_exp_neg(dt / tau);  // 1 - beta, beta = exp(-dt / tau)
+    const double beta = std::exp(-dt / tau);
     cache.dt = dt;
-    cache.f01 = tau * gamma;
+    cache.f01 = tau * (1.0 - beta);
     cache.f02 = dt - cache.f01;
-    cache.f11 = 1.0 - gamma;
-    cache.f12 = gamma;
+    cache.f11 = beta;
+    cache.f12 = 1.0 - beta;
   }
   return cache;
 }
@@ -548,8 +548,8 @@ RateOutput QuadratureTracker::tick(std::int64_t t_ns) {
   // (Not through the prediction's cache: a tick's offset from the last sample is rarely the same twice.)
   const double dt = t - t_;
   const double tau = config_.rate_time_constant_s;
-  const double gamma = one_minus_exp_neg(dt / tau);  // 1 - exp(-dt / tau)
-  const double f01 = tau * gamma, f02 = dt - f01, f11 = 1.0 - gamma, f12 = gamma;
+  const double beta = std::exp(-dt / tau);
+  const double f01 = tau * (1.0 - beta), f02 = dt - f01, f11 = beta, f12 = 1.0 - beta;
   const double psi = x_[kPsi] + f01 * x_[kW] + f02 * x_[kC];
   const double w = f11 * x_[kW] + f12 * x_[kC];
   const double var_psi = p_[0][0] + f01 * f01 * p_[1][1] + f02 * f02 * p_[2][2] + 2 * f01 * p_[0][1] +
