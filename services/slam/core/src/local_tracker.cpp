@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "flydar/common/frames.hpp"
 #include "flydar/common/time.hpp"
 #include "flydar/slam/fast_matcher.hpp"
 #include "flydar/slam/point_filter.hpp"
@@ -138,9 +139,11 @@ LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std:
                config_.correlative_angular_window_max_rad);
   // Odometry and extrapolation disagreeing: either may be right; the prior may be scaled down.
   const double prior_scale = p.odometry_distrusted ? config_.odometry_disagreement_prior_scale : 1.0;
-  p.search.translation_cost = prior_scale * config_.correlative_translation_cost;
+  p.odometry_proven = p.trusted_odometry && config_.odometry_trust_scale > 0.0 && odometry_proven();
+  const double translation_scale = p.odometry_proven ? config_.odometry_trust_scale : 1.0;
+  p.search.translation_cost = prior_scale * translation_scale * config_.correlative_translation_cost;
   p.search.rotation_cost = prior_scale * config_.correlative_rotation_cost;
-  p.refine_translation_weight = prior_scale * config_.refine_translation_weight;
+  p.refine_translation_weight = prior_scale * translation_scale * config_.refine_translation_weight;
   p.refine_rotation_weight = prior_scale * config_.refine_rotation_weight;
   return p;
 }
@@ -159,6 +162,16 @@ const FastMatcher& LocalTracker::target_matcher(const Submap& target) {
     matcher_scans_ = target.num_scans;
   }
   return *matcher_;
+}
+
+bool LocalTracker::odometry_proven() const {
+  const std::size_t n = odometry_rotation_errors_.size();
+  if (config_.odometry_trust_rotation_rad <= 0.0 || n < static_cast<std::size_t>(config_.odometry_trust_scans / 2 + 1))
+    return false;
+  std::vector<double> v(odometry_rotation_errors_.begin(), odometry_rotation_errors_.end());
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(n / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid < config_.odometry_trust_rotation_rad;
 }
 
 bool LocalTracker::motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const {
@@ -228,7 +241,15 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   result.ok = true;
   result.local_pose = pose;
   result.odometry_distrusted = predicted.odometry_distrusted;
+  result.odometry_proven = predicted.odometry_proven;
 
+  if (predicted.trusted_odometry && have_pose_ && odometry && last_odometry_) {
+    const double matched = pose.theta - last_pose_.theta;
+    const double odometered = odometry->theta - last_odometry_->theta;
+    odometry_rotation_errors_.push_back(std::abs(std::remainder(matched - odometered, 2.0 * kPi)));
+    while (odometry_rotation_errors_.size() > static_cast<std::size_t>(std::max(config_.odometry_trust_scans, 1)))
+      odometry_rotation_errors_.pop_front();
+  }
   history_.emplace_back(stamp_ns, pose);
   const int kept = std::max({config_.velocity_scans, config_.velocity_median_scans, 1});
   while (history_.size() > static_cast<std::size_t>(kept) + 1) history_.pop_front();

@@ -275,6 +275,31 @@ TEST(Slam, DistrustsOdometryThatDisagreesWithTheMotionSoFar) {
   EXPECT_EQ(slam.counters().odometry_ignored, 0u);  // not an impossible speed
 }
 
+TEST(Slam, ProvesOdometryWhoseRotationAgreesWithTheScans) {
+  // The scans stand still. Odometry that says so too is proven good once the median of its
+  // per-scan rotation disagreement over odometry_trust_scans (101) is below 0.25 deg: from the
+  // 51st scan on. Odometry turning 0.6 deg a scan (trusted: within odometry_max_disagreement, but
+  // the matches say otherwise) is never proven.
+  for (const double turn : {0.0, 0.0105}) {
+    SlamConfig config;
+    config.use_odometry = true;
+    Slam slam(config);
+    std::int64_t t = 1'000'000'000;
+    for (int i = 0; i < 80; ++i, t += 100'000'000) {
+      Scan s = simple_scan(t);
+      s.odometry = Rigid2{0.0, 0.0, turn * i};
+      ASSERT_TRUE(slam.add_scan(s).accepted);
+    }
+    if (turn == 0.0) {
+      EXPECT_GE(slam.counters().odometry_proven, 25u);
+      EXPECT_LE(slam.counters().odometry_proven, 30u);
+    } else {
+      EXPECT_EQ(slam.counters().odometry_proven, 0u);
+    }
+    EXPECT_EQ(slam.counters().odometry_distrusted, 0u);
+  }
+}
+
 TEST(Slam, TrajectoryHasOnePosePerAcceptedScanWithItsStamp) {
   Slam slam;
   for (int i = 0; i < 5; ++i) slam.add_scan(simple_scan(1'000'000'000 + i * 100'000'000LL));

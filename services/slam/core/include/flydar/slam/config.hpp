@@ -92,6 +92,14 @@ struct SlamConfig {
   double odometry_max_disagreement_m = 0.3;
   double odometry_max_disagreement_rad = 0.35;
   double odometry_disagreement_prior_scale = 1.0;  // the priors then (0: none, either may be right)
+  // Odometry proven good: while the median, over the last odometry_trust_scans scans, of the
+  // disagreement between the odometry's rotation and the matched rotation per scan is below
+  // odometry_trust_rotation_rad, the translation priors towards trusted odometry are scaled by
+  // odometry_trust_scale (0: off). Scan matching constrains the rotation even where a corridor
+  // leaves the translation free.
+  double odometry_trust_rotation_rad = 0.0052;  // 0.3 deg
+  int odometry_trust_scans = 101;
+  double odometry_trust_scale = 100.0;
   double max_speed_m_s = 10.0;        // a match implying more is a "huge jump": rejected and counted
   double max_turn_rate_rad_s = 20.0;
 

@@ -1,6 +1,7 @@
 #pragma once
 // Local SLAM (Hess et al., ICRA 2016, sections IV-V): predicts the pose of each scan (odometry if
-// given and consistent with the constant-velocity extrapolation, else that extrapolation), de-skews
+// given and consistent with the constant-velocity extrapolation, else that extrapolation; odometry
+// whose rotation has agreed with the matches lately gets a stronger translation prior), de-skews
 // scans with per-point times with that constant velocity (deskew.hpp), matches the scan against the older active submap
 // (branch-and-bound correlative search in a window around the prediction with a prior on the offset,
 // then continuous refinement), and, when the motion filter lets it through, inserts it into
@@ -31,6 +32,7 @@ struct LocalResult {
   bool ok = false;
   std::string reject_reason;  // when !ok: "huge_jump", "too_few_points"
   bool odometry_distrusted = false;  // the odometry disagreed with the motion so far: not used
+  bool odometry_proven = false;      // predicted from odometry proven good (odometry_trust_*)
   Rigid2 local_pose;
   double score = 0.0;         // mean probability of the matched points (0 before the first submap)
   std::optional<NodeInfo> node;
@@ -55,6 +57,7 @@ class LocalTracker {
     double refine_rotation_weight = 0.0;
     bool trusted_odometry = false;
     bool odometry_distrusted = false;
+    bool odometry_proven = false;
   };
   // `timed_scan`: the scan has per-point times (velocity_median_scans applies only to scans without).
   Prediction predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry, bool timed_scan) const;
@@ -66,6 +69,8 @@ class LocalTracker {
   // `scans`: how many scan-to-scan motions the window spans at most.
   std::optional<std::size_t> velocity_window(std::int64_t stamp_ns, int scans) const;
   bool motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const;
+  // The odometry's rotation has agreed with the matches lately (odometry_trust_*, config.hpp).
+  bool odometry_proven() const;
   const FastMatcher& target_matcher(const Submap& target);
 
   SlamConfig config_;
@@ -74,6 +79,7 @@ class LocalTracker {
   std::int64_t last_stamp_ns_ = 0;
   Rigid2 last_pose_;
   std::optional<Rigid2> last_odometry_;
+  std::deque<double> odometry_rotation_errors_;  // |odometry rotation - matched rotation| per scan
   std::deque<std::pair<std::int64_t, Rigid2>> history_;  // last max(velocity_scans, velocity_median_scans) + 1 poses
   bool have_node_ = false;
   std::int64_t node_stamp_ns_ = 0;
