@@ -88,9 +88,9 @@ RateOutput PaperEkf::tick(std::int64_t t_ns) {
   const double z = use_ratio ? mag_xn_ * std::cos(phase) / c : mag_r_ * std::cos(phase);
   z_ = z;
   if (!running_) {
-    // y_{k-1} is the same sinusoid one tick earlier (eq. 19 at t_k - Ts), not a copy of y_k: a
-    // copy is a phase error the first updates would put into the bias (at 3 Hz, a +-0.4 Hz ring
-    // that takes seconds to decay).
+    // y_{k-1} is the same sinusoid one tick earlier (eq. 19 at t_k - Ts), consistent with eq. 16's
+    // predictor, not a copy of y_k. (On the simulated rig this alone changed nothing measurable:
+    // the ring after the spin-up came from the centring, see the header.)
     const double previous = mag_theta_ + rate_ * (dt - ts_);
     const double z_previous = use_ratio ? mag_xn_ * std::cos(previous) / c : mag_r_ * std::cos(previous);
     restart(z, z_previous);

@@ -47,8 +47,10 @@ namespace flydar::rate {
 
 struct PaperEkfConfig {
   double tick_hz = 200.0;            // EKF rate 1/Ts; the tick driver must tick at this rate
-  // Tuned on the rig scenario (bench-rate-accuracy --config, best RMS over the staircase; the
-  // paper gives no values): smaller q_bias is quieter but settles in seconds, larger is noisy.
+  // Tuned on the rig scenario (bench-rate-accuracy --config; the paper gives no values): the
+  // quiet choice, paper-class in steady state (0.0037 Hz). A 10x smaller r (or larger q_bias)
+  // follows the steps beyond the gyro's range faster, for the best overall RMS (0.020 against
+  // 0.028 Hz), at 2.7x the steady error (README "The paper's EKF on the rig").
   double q_bias = 3e-5;              // process noise of w_bias per tick, (rad/s)^2
   double q_y = 1e-9;                 // process noise of y_k per tick (normalised field)^2
   double r = 1e-4;                   // variance of the normalised magnetometer x
