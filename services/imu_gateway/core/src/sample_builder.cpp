@@ -118,6 +118,10 @@ SampleBuilder::Result SampleBuilder::add(const mavlink::Frame& frame, std::optio
     return {};
   }
   if (!finite(d.gyro) || !finite(d.accel)) return reject("non_finite");
+  // A device time beyond 4e15 us (the year 2096 as UNIX time, 127 years since boot) is corrupt:
+  // in nanoseconds, and in the clock mapping's differences, it would not fit in 64 bits.
+  constexpr std::uint64_t kMaxDeviceUs = 4'000'000'000'000'000;
+  if (d.device_us > kMaxDeviceUs) return reject("time_out_of_range");
 
   if (previous_) {
     const auto dt_us = static_cast<std::int64_t>(d.device_us) - static_cast<std::int64_t>(previous_->device_us);

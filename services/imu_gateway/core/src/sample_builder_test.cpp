@@ -127,6 +127,25 @@ TEST(SampleBuilder, RejectsNonFiniteGyroAndKeepsSamplesWithABadMagnetometer) {
   EXPECT_EQ(b.rejections().at("mag_non_finite"), 1u);
 }
 
+TEST(SampleBuilder, RejectsDeviceTimesBeyondSixtyFourBitNanoseconds) {
+  // time_usec is a uint64 on the wire; found by the MAVLink fuzzer: 0xD800... us in nanoseconds
+  // overflowed. Rejected and counted; the stream goes on.
+  SampleBuilder b;
+  ASSERT_TRUE(b.add(to_frame(highres(1000)), kMs).sample);
+  for (const std::uint64_t t : {std::numeric_limits<std::uint64_t>::max(), std::uint64_t{0xD800000000000000},
+                                std::uint64_t{4'000'000'000'000'001}}) {
+    const auto r = b.add(to_frame(highres(t)), 2 * kMs);
+    EXPECT_FALSE(r.sample);
+    ASSERT_NE(r.rejected, nullptr);
+    EXPECT_STREQ(r.rejected, "time_out_of_range");
+  }
+  EXPECT_EQ(b.rejections().at("time_out_of_range"), 3u);
+  EXPECT_TRUE(b.add(to_frame(highres(4000)), 4 * kMs).sample);
+  // A UNIX-epoch time of today is fine.
+  SampleBuilder u;
+  EXPECT_TRUE(u.add(to_frame(highres(1'797'000'000'000'000)), kMs).sample);
+}
+
 TEST(SampleBuilder, RejectsOutOfOrderAndDuplicatesAndRestartsAfterAReboot) {
   SampleBuilder b;
   EXPECT_TRUE(b.add(to_frame(highres(3000000)), 100 * kMs).sample);
