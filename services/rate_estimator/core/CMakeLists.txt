@@ -25,7 +25,8 @@ elseif(FLYDAR_RATE_ISA STREQUAL "auto" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_6
   check_cxx_compiler_flag(-march=x86-64-v3 FLYDAR_COMPILER_HAS_X86_64_V3)
   if(FLYDAR_COMPILER_HAS_X86_64_V3 AND NOT CMAKE_CROSSCOMPILING)
     try_run(flydar_cpu_v3_run flydar_cpu_v3_compiled
-      ${CMAKE_CURRENT_BINARY_DIR}/cpu_check ${CMAKE_CURRENT_SOURCE_DIR}/cmake/cpu_has_x86_64_v3.cpp)
+      ${CMAKE_CURRENT_BINARY_DIR}/cpu_check ${CMAKE_CURRENT_SOURCE_DIR}/cmake/cpu_has_x86_64_v3.cpp
+      CMAKE_FLAGS "-DINCLUDE_DIRECTORIES=${CMAKE_CURRENT_SOURCE_DIR}/src")
     if(flydar_cpu_v3_compiled AND flydar_cpu_v3_run EQUAL 0)
       set(flydar_rate_isa x86-64-v3)
     endif()

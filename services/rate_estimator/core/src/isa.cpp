@@ -1,5 +1,7 @@
 #include "flydar/rate_estimator/isa.hpp"
 
+#include "x86_64_v3_features.hpp"
+
 #ifndef FLYDAR_RATE_ISA_NAME
 #define FLYDAR_RATE_ISA_NAME "baseline"
 #endif
@@ -12,9 +14,10 @@ bool build_isa_supported(std::string* why) {
 #if defined(FLYDAR_RATE_ISA_X86_64_V3) && (defined(__x86_64__) || defined(__i386__))
   __builtin_cpu_init();
   std::string missing;
-  if (!__builtin_cpu_supports("avx2")) missing += " avx2";
-  if (!__builtin_cpu_supports("fma")) missing += " fma";
-  if (!__builtin_cpu_supports("bmi2")) missing += " bmi2";
+#define FLYDAR_MISSING(name) \
+  if (!__builtin_cpu_supports(name)) missing += " " name;
+  FLYDAR_X86_64_V3_FEATURES(FLYDAR_MISSING)
+#undef FLYDAR_MISSING
   if (!missing.empty()) {
     if (why)
       *why = "the rate estimator was built for x86-64-v3 (FLYDAR_RATE_ISA) and this CPU lacks" + missing +

@@ -5,8 +5,12 @@
 //   --relations: relation metric of Kümmerle et al. 2009 (mean +- sample std of |t|, |t|^2, |r|, |r|^2)
 //   --truth:     absolute trajectory error after SE(2) alignment (RMS, max)
 //   --png:       picture of the trajectory (and the aligned truth), over PREFIX.pgm when --map is given
+//   --error-bins-s S: with --relations, where the error lies: the relations grouped by the times of
+//                their two stamps (bins of S seconds from the trajectory's first pose), the
+//                --error-bins largest sums of translational error, with their share of the total
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -53,6 +57,8 @@ int main(int argc, char** argv) {
     CLI::App app{"flydar-eval-slam: relation metric, absolute trajectory error and pictures of a SLAM trajectory"};
     std::string trajectory, relations, truth, map_prefix, png;
     double tolerance_ms = 1.0;
+    double error_bins_s = 0.0;
+    int error_bins = 10;
     std::string config_path;
     // YAML keys (flags override): tolerance_ms.
     if (auto path = cli::find_config_path(argc, argv)) {
@@ -67,6 +73,12 @@ int main(int argc, char** argv) {
     app.add_option("--map", map_prefix, "map PREFIX (PREFIX.pgm + PREFIX.yaml) under the picture");
     app.add_option("--png", png, "picture of the trajectory to write");
     app.add_option("--tolerance-ms", tolerance_ms, "stamp matching tolerance, ms")->capture_default_str();
+    app.add_option("--error-bins-s", error_bins_s,
+                   "with --relations: group the relations' errors by the times of their stamps, bins of S s (0: off)")
+        ->check(CLI::NonNegativeNumber);
+    app.add_option("--error-bins", error_bins, "how many of the largest bins to print")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
     if (auto rc = cli::parse(app, argc, argv)) return *rc;
     log::init("eval-slam");
     std::vector<slam::StampedPose2> estimate;
@@ -89,6 +101,22 @@ int main(int argc, char** argv) {
       std::printf("sq. translational error   %.4f +- %.4f m^2\n", m.translation2_m2.mean, m.translation2_m2.std);
       std::printf("abs. rotational error     %.3f +- %.3f deg\n", m.rotation_deg.mean, m.rotation_deg.std);
       std::printf("sq. rotational error      %.3f +- %.3f deg^2\n", m.rotation2_deg2.mean, m.rotation2_deg2.std);
+      if (error_bins_s > 0.0 && !estimate.empty()) {
+        std::int64_t origin = estimate.front().stamp_ns;
+        for (const auto& p : estimate) origin = std::min(origin, p.stamp_ns);
+        const auto errors = eval::slam::relation_errors(estimate, rel, tol);
+        double total = 0.0;
+        for (const auto& e : errors) total += e.translation_m;
+        const auto bins = eval::slam::relation_errors_by_time(errors, origin, error_bins_s);
+        std::printf("where the translational error lies (bins of %.0f s after the first pose, largest first):\n",
+                    error_bins_s);
+        std::printf("%10s %10s %10s %12s %8s %10s\n", "t1 from s", "t2 from s", "relations", "sum m", "share", "max m");
+        for (std::size_t k = 0; k < bins.size() && k < static_cast<std::size_t>(error_bins); ++k) {
+          const auto& b = bins[k];
+          std::printf("%10.0f %10.0f %10zu %12.3f %7.1f%% %10.3f\n", b.t1_s, b.t2_s, b.relations, b.translation_sum_m,
+                      total > 0.0 ? 100.0 * b.translation_sum_m / total : 0.0, b.translation_max_m);
+        }
+      }
     }
     std::vector<slam::Rigid2> est_path, truth_path;
     for (const auto& p : estimate) est_path.push_back(p.pose);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -75,26 +76,39 @@ long find_pose(const std::vector<StampedPose2>& poses, std::int64_t t, std::int6
   return best;
 }
 
-RelationMetric relation_metric(const std::vector<StampedPose2>& trajectory, const std::vector<Relation>& relations,
-                               std::int64_t tolerance_ns) {
+std::vector<RelationError> relation_errors(const std::vector<StampedPose2>& trajectory,
+                                           const std::vector<Relation>& relations, std::int64_t tolerance_ns,
+                                           std::size_t* missing) {
   std::vector<StampedPose2> sorted = trajectory;
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const StampedPose2& a, const StampedPose2& b) { return a.stamp_ns < b.stamp_ns; });
-  RelationMetric m;
-  std::vector<double> t, t2, r, r2;
+  std::vector<RelationError> out;
+  out.reserve(relations.size());
+  std::size_t lost = 0;
   for (const auto& rel : relations) {
     const long i = find_pose(sorted, rel.t1_ns, tolerance_ns), j = find_pose(sorted, rel.t2_ns, tolerance_ns);
     if (i < 0 || j < 0) {
-      ++m.missing;
+      ++lost;
       continue;
     }
     const Rigid2 delta = sorted[static_cast<std::size_t>(i)].pose.inverse() * sorted[static_cast<std::size_t>(j)].pose;
     const Rigid2 e = rel.delta.inverse() * delta;
-    const double et = e.norm(), er = std::abs(e.theta) * 180.0 / std::numbers::pi;
-    t.push_back(et);
-    t2.push_back(et * et);
-    r.push_back(er);
-    r2.push_back(er * er);
+    out.push_back({rel.t1_ns, rel.t2_ns, e.norm(), std::abs(e.theta) * 180.0 / std::numbers::pi});
+  }
+  if (missing) *missing = lost;
+  return out;
+}
+
+RelationMetric relation_metric(const std::vector<StampedPose2>& trajectory, const std::vector<Relation>& relations,
+                               std::int64_t tolerance_ns) {
+  RelationMetric m;
+  const std::vector<RelationError> errors = relation_errors(trajectory, relations, tolerance_ns, &m.missing);
+  std::vector<double> t, t2, r, r2;
+  for (const auto& e : errors) {
+    t.push_back(e.translation_m);
+    t2.push_back(e.translation_m * e.translation_m);
+    r.push_back(e.rotation_deg);
+    r2.push_back(e.rotation_deg * e.rotation_deg);
   }
   m.relations = t.size();
   m.translation_m = mean_std(t);
@@ -102,6 +116,31 @@ RelationMetric relation_metric(const std::vector<StampedPose2>& trajectory, cons
   m.rotation_deg = mean_std(r);
   m.rotation2_deg2 = mean_std(r2);
   return m;
+}
+
+std::vector<RelationErrorBin> relation_errors_by_time(const std::vector<RelationError>& errors,
+                                                      std::int64_t origin_ns, double bin_s) {
+  if (!(bin_s > 0.0)) throw std::invalid_argument("relation_errors_by_time: bin_s must be > 0");
+  std::map<std::pair<long long, long long>, RelationErrorBin> bins;
+  const auto bin_of = [&](std::int64_t t) {
+    return static_cast<long long>(std::floor(static_cast<double>(t - origin_ns) * 1e-9 / bin_s));
+  };
+  for (const auto& e : errors) {
+    const auto key = std::make_pair(bin_of(e.t1_ns), bin_of(e.t2_ns));
+    RelationErrorBin& b = bins[key];
+    b.t1_s = static_cast<double>(key.first) * bin_s;
+    b.t2_s = static_cast<double>(key.second) * bin_s;
+    ++b.relations;
+    b.translation_sum_m += e.translation_m;
+    b.translation_max_m = std::max(b.translation_max_m, e.translation_m);
+  }
+  std::vector<RelationErrorBin> out;
+  out.reserve(bins.size());
+  for (const auto& [key, b] : bins) out.push_back(b);
+  std::stable_sort(out.begin(), out.end(), [](const RelationErrorBin& a, const RelationErrorBin& b) {
+    return a.translation_sum_m > b.translation_sum_m;
+  });
+  return out;
 }
 
 AteResult absolute_trajectory_error(const std::vector<StampedPose2>& estimate, const std::vector<StampedPose2>& truth,

@@ -64,6 +64,40 @@ TEST(Ate, ZeroAfterAlignmentAndKnownOtherwise) {
   EXPECT_LE(r.rms_m, 0.1 + 1e-9);
 }
 
+TEST(RelationErrors, BinnedByTheTimesOfTheirStampsLargestFirst) {
+  // A straight line at 0.5 m/s; the pose at 9 s is off by 0.4 m sideways. Relations 1 s apart
+  // touching it carry 0.4 m each; the one from 0 s to 9 s too.
+  auto t = straight_line(10);  // stamps 1 .. 10 s
+  t[8].pose = t[8].pose * Rigid2{0.0, 0.4, 0.0};
+  std::vector<Relation> rel;
+  for (int i = 0; i + 1 < 10; ++i) rel.push_back({t[i].stamp_ns, t[i + 1].stamp_ns, Rigid2{0.5, 0.0, 0.0}});
+  rel.push_back({t[0].stamp_ns, t[8].stamp_ns, Rigid2{4.0, 0.0, 0.0}});
+  rel.push_back({t[0].stamp_ns, t[9].stamp_ns + 5'000'000, Rigid2{}});  // no pose within 1 ms
+  std::size_t missing = 0;
+  const auto errors = relation_errors(t, rel, 1'000'000, &missing);
+  ASSERT_EQ(errors.size(), 10u);
+  EXPECT_EQ(missing, 1u);
+  EXPECT_NEAR(errors[7].translation_m, 0.4, 1e-9);  // 8 s -> 9 s
+  EXPECT_NEAR(errors[8].translation_m, 0.4, 1e-9);  // 9 s -> 10 s
+  EXPECT_NEAR(errors[9].translation_m, 0.4, 1e-9);  // 1 s -> 9 s
+  EXPECT_NEAR(errors[0].translation_m, 0.0, 1e-9);
+  // The metric is the mean of the same errors.
+  EXPECT_NEAR(relation_metric(t, rel).translation_m.mean, 1.2 / 10.0, 1e-9);
+  // Bins of 5 s from the first pose (1 s): [0, 5) holds 1..5 s, [5, 10) holds 6..10 s.
+  const auto bins = relation_errors_by_time(errors, t[0].stamp_ns, 5.0);
+  ASSERT_EQ(bins.size(), 3u);  // (0, 0), (0, 5), (5, 5)
+  EXPECT_DOUBLE_EQ(bins[0].t1_s, 5.0);
+  EXPECT_DOUBLE_EQ(bins[0].t2_s, 5.0);
+  EXPECT_EQ(bins[0].relations, 4u);
+  EXPECT_NEAR(bins[0].translation_sum_m, 0.8, 1e-9);
+  EXPECT_DOUBLE_EQ(bins[1].t1_s, 0.0);
+  EXPECT_DOUBLE_EQ(bins[1].t2_s, 5.0);
+  EXPECT_NEAR(bins[1].translation_sum_m, 0.4, 1e-9);
+  EXPECT_NEAR(bins[1].translation_max_m, 0.4, 1e-9);
+  EXPECT_NEAR(bins[2].translation_sum_m, 0.0, 1e-9);
+  EXPECT_THROW(relation_errors_by_time(errors, 0, 0.0), std::invalid_argument);
+}
+
 TEST(Relations, ReadsTheBenchmarkFormatAndNamesBadLines) {
   const auto path = (std::filesystem::temp_directory_path() / "flydar_rel_test.relations").string();
   std::ofstream(path) << "976052905.167303 976052911.885496 -0.056990 -0.128430 0.000000 0.000000 0.000000 -1.682210\n";

@@ -45,6 +45,31 @@ struct RelationMetric {
 RelationMetric relation_metric(const std::vector<StampedPose2>& trajectory, const std::vector<Relation>& relations,
                                std::int64_t tolerance_ns = 1'000'000);
 
+// One relation's error, for the relations whose two stamps both found a pose.
+struct RelationError {
+  std::int64_t t1_ns = 0;
+  std::int64_t t2_ns = 0;
+  double translation_m = 0.0;  // |translation(e)|
+  double rotation_deg = 0.0;   // |rotation(e)|
+};
+
+// Every relation's error, in the order of `relations` (missing ones left out; *missing counts them).
+std::vector<RelationError> relation_errors(const std::vector<StampedPose2>& trajectory,
+                                           const std::vector<Relation>& relations, std::int64_t tolerance_ns = 1'000'000,
+                                           std::size_t* missing = nullptr);
+
+// Where in a log the error lies: the relations grouped by the times of their two stamps, in bins of
+// `bin_s` seconds from `origin_ns`, the bins with the largest sum of translational errors first.
+struct RelationErrorBin {
+  double t1_s = 0.0;  // bin starts, seconds after origin_ns
+  double t2_s = 0.0;
+  std::size_t relations = 0;
+  double translation_sum_m = 0.0;
+  double translation_max_m = 0.0;
+};
+std::vector<RelationErrorBin> relation_errors_by_time(const std::vector<RelationError>& errors,
+                                                      std::int64_t origin_ns, double bin_s);
+
 struct AteResult {
   std::size_t matched = 0;
   double rms_m = 0.0;
