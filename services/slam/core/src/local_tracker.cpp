@@ -246,7 +246,7 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   if (predicted.trusted_odometry && have_pose_ && odometry && last_odometry_) {
     const double matched = pose.theta - last_pose_.theta;
     const double odometered = odometry->theta - last_odometry_->theta;
-    odometry_rotation_errors_.push_back(std::abs(std::remainder(matched - odometered, 2.0 * kPi)));
+    odometry_rotation_errors_.push_back(std::abs(wrap_pi(matched - odometered)));
     while (odometry_rotation_errors_.size() > static_cast<std::size_t>(std::max(config_.odometry_trust_scans, 1)))
       odometry_rotation_errors_.pop_front();
   }
