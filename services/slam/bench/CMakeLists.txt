@@ -1,1 +1,2 @@
 flydar_add_bench(slam SOURCES slam_bench.cpp DEPS flydar_slam_offline flydar_slam_eval flydar_carmen flydar_common)
+flydar_add_bench(slam-loop-probe SOURCES loop_probe.cpp DEPS flydar_slam_offline flydar_slam_eval flydar_common)
