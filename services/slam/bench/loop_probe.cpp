@@ -4,7 +4,9 @@
 // first node, and prints the branch-and-bound score there (and the best score within a small
 // window around it) beside loop_min_score, and how far the SLAM's own estimate of that pose is
 // from it. Tells a loop that was never searched (the estimate too far off) from one whose
-// correct match scores too low.
+// correct match scores too low. "self" is what the submap's own nodes score at their own poses
+// (every 10th node): the most a match against that submap can expect, set by how often its cells
+// were hit.
 //
 //   bench-slam-loop-probe --log LOG.clf.gz --relations LOG.relations [--odometry] [--config FILE]
 //                         [--t1 A:B] [--t2 C:D] [--max-pairs N]
@@ -107,12 +109,13 @@ int main(int argc, char** argv) {
       return it->second;
     };
     std::map<int, std::unique_ptr<slam::LoopGrids>> grids;  // by submap
+    std::map<int, double> self_score;                        // by submap
     const auto& submaps = graph.submaps();
     std::printf("loop_min_score %.2f; score: at the true pose; best: within %.2f m / 5 deg of it; "
                 "estimate off: the SLAM's pose of the second node in the submap's frame against the true one\n",
                 config.loop_min_score, window_m);
-    std::printf("%9s %9s %7s %8s %8s %14s %12s\n", "t1 s", "t2 s", "submap", "score", "best", "estimate off m",
-                "off deg");
+    std::printf("%9s %9s %7s %8s %8s %8s %14s %12s\n", "t1 s", "t2 s", "submap", "self", "score", "best",
+                "estimate off m", "off deg");
     int printed = 0;
     for (const auto& rel : relations) {
       if (printed >= max_pairs) break;
@@ -142,8 +145,20 @@ int main(int argc, char** argv) {
         near.angular_window_rad = 5.0 * std::numbers::pi / 180.0;
         near.min_angular_step_rad = config.loop_min_angular_step_rad;
         const slam::MatchResult best = g->matcher.match(truth, b.loop_points, near);
+        if (!self_score.count(si)) {
+          double sum = 0.0;
+          int count = 0;
+          for (std::size_t k = 0; k < gs.nodes.size(); k += 10) {
+            const slam::GraphNode& own = nodes[static_cast<std::size_t>(gs.nodes[k])];
+            const slam::MatchResult m = g->matcher.match(own.local_pose, own.loop_points, at);
+            sum += m.ok ? m.score : 0.0;
+            ++count;
+          }
+          self_score[si] = count > 0 ? sum / count : 0.0;
+        }
         const slam::Rigid2 off = truth.inverse() * estimate;
-        std::printf("%9.1f %9.1f %7d %8.3f %8.3f %14.2f %12.1f\n", t1, t2, si, exact.ok ? exact.score : 0.0,
+        std::printf("%9.1f %9.1f %7d %8.3f %8.3f %8.3f %14.2f %12.1f\n", t1, t2, si, self_score[si],
+                    exact.ok ? exact.score : 0.0,
                     best.ok ? best.score : 0.0, off.norm(), std::abs(off.theta) * 180.0 / std::numbers::pi);
         ++printed;
         break;  // the first (oldest) finished submap holding the first node
