@@ -1,7 +1,7 @@
 // bench-slam-loop-probe: what would loop closure score at the true pose? Runs the SLAM core over a
 // log, then, for reference relations whose two stamps are both graph nodes, places the second
-// node's loop-closure points where the relation says it is in each finished submap holding the
-// first node, and prints the branch-and-bound score there (and the best score within a small
+// node's loop-closure points where the relation says it is in the oldest finished submap that
+// holds the first node and not the second, and prints the branch-and-bound score there (and the best score within a small
 // window around it) beside loop_min_score, and how far the SLAM's own estimate of that pose is
 // from it. Tells a loop that was never searched (the estimate too far off) from one whose
 // correct match scores too low. "self" is what the submap's own nodes score at their own poses
@@ -21,7 +21,6 @@
 #include <map>
 #include <memory>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <vector>
 

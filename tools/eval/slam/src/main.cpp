@@ -95,7 +95,9 @@ int main(int argc, char** argv) {
       } catch (const std::runtime_error& e) {
         throw cli::UsageError(e.what());
       }
-      const auto m = eval::slam::relation_metric(estimate, rel, tol);
+      std::size_t missing = 0;
+      const auto errors = eval::slam::relation_errors(estimate, rel, tol, &missing);
+      const auto m = eval::slam::relation_metric(errors, missing);
       std::printf("relations: %zu evaluated, %zu without a pose within %.1f ms\n", m.relations, m.missing, tolerance_ms);
       std::printf("abs. translational error  %.4f +- %.4f m\n", m.translation_m.mean, m.translation_m.std);
       std::printf("sq. translational error   %.4f +- %.4f m^2\n", m.translation2_m2.mean, m.translation2_m2.std);
@@ -104,7 +106,6 @@ int main(int argc, char** argv) {
       if (error_bins_s > 0.0 && !estimate.empty()) {
         std::int64_t origin = estimate.front().stamp_ns;
         for (const auto& p : estimate) origin = std::min(origin, p.stamp_ns);
-        const auto errors = eval::slam::relation_errors(estimate, rel, tol);
         double total = 0.0;
         for (const auto& e : errors) total += e.translation_m;
         const auto bins = eval::slam::relation_errors_by_time(errors, origin, error_bins_s);

@@ -101,8 +101,14 @@ std::vector<RelationError> relation_errors(const std::vector<StampedPose2>& traj
 
 RelationMetric relation_metric(const std::vector<StampedPose2>& trajectory, const std::vector<Relation>& relations,
                                std::int64_t tolerance_ns) {
+  std::size_t missing = 0;
+  const std::vector<RelationError> errors = relation_errors(trajectory, relations, tolerance_ns, &missing);
+  return relation_metric(errors, missing);
+}
+
+RelationMetric relation_metric(const std::vector<RelationError>& errors, std::size_t missing) {
   RelationMetric m;
-  const std::vector<RelationError> errors = relation_errors(trajectory, relations, tolerance_ns, &m.missing);
+  m.missing = missing;
   std::vector<double> t, t2, r, r2;
   for (const auto& e : errors) {
     t.push_back(e.translation_m);

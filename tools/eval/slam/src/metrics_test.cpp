@@ -66,7 +66,7 @@ TEST(Ate, ZeroAfterAlignmentAndKnownOtherwise) {
 
 TEST(RelationErrors, BinnedByTheTimesOfTheirStampsLargestFirst) {
   // A straight line at 0.5 m/s; the pose at 9 s is off by 0.4 m sideways. Relations 1 s apart
-  // touching it carry 0.4 m each; the one from 0 s to 9 s too.
+  // touching it carry 0.4 m each; the one from 1 s to 9 s too.
   auto t = straight_line(10);  // stamps 1 .. 10 s
   t[8].pose = t[8].pose * Rigid2{0.0, 0.4, 0.0};
   std::vector<Relation> rel;

@@ -58,6 +58,9 @@ std::vector<RelationError> relation_errors(const std::vector<StampedPose2>& traj
                                            const std::vector<Relation>& relations, std::int64_t tolerance_ns = 1'000'000,
                                            std::size_t* missing = nullptr);
 
+// The metric of errors relation_errors() found (`missing`: the relations it left out).
+RelationMetric relation_metric(const std::vector<RelationError>& errors, std::size_t missing);
+
 // Where in a log the error lies: the relations grouped by the times of their two stamps, in bins of
 // `bin_s` seconds from `origin_ns`, the bins with the largest sum of translational errors first.
 struct RelationErrorBin {
