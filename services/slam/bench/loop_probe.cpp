@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
     bool odometry = false;
     int max_pairs = 30;
     double window_m = 0.5;
+    double search_window_m = 0.0, search_min_score = 0.35;
     app.add_option("--log", log_path, "CARMEN log (.clf / .clf.gz)")->required();
     app.add_option("--relations", relations_path, "the log's reference relations")->required();
     app.add_flag("--odometry", odometry, "use the log's odometry");
@@ -73,6 +75,13 @@ int main(int argc, char** argv) {
     app.add_option("--max-pairs", max_pairs, "at most this many relations")->check(CLI::PositiveNumber)->capture_default_str();
     app.add_option("--window-m", window_m, "window around the true pose for the best nearby score")
         ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    app.add_option("--search-window-m", search_window_m,
+                   "also search from the SLAM's estimate with this linear window (0: no search) and print what it finds")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    app.add_option("--search-min-score", search_min_score, "the minimum score of that search")
+        ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
     if (auto rc = cli::parse(app, argc, argv)) return *rc;
     log::init("slam-loop-probe");
@@ -113,8 +122,14 @@ int main(int argc, char** argv) {
     std::printf("loop_min_score %.2f; score: at the true pose; best: within %.2f m / 5 deg of it; "
                 "estimate off: the SLAM's pose of the second node in the submap's frame against the true one\n",
                 config.loop_min_score, window_m);
-    std::printf("%9s %9s %7s %8s %8s %8s %14s %12s\n", "t1 s", "t2 s", "submap", "self", "score", "best",
+    if (search_window_m > 0.0)
+      std::printf("found: the best match within %.1f m / %.2f rad of the estimate (min score %.2f), its score "
+                  "and distance from the truth\n",
+                  search_window_m, config.loop_angular_window_rad, search_min_score);
+    std::printf("%9s %9s %7s %8s %8s %8s %14s %12s", "t1 s", "t2 s", "submap", "self", "score", "best",
                 "estimate off m", "off deg");
+    if (search_window_m > 0.0) std::printf(" %8s %10s %9s %7s", "found", "found off m", "off deg", "ms");
+    std::printf("\n");
     int printed = 0;
     for (const auto& rel : relations) {
       if (printed >= max_pairs) break;
@@ -156,9 +171,26 @@ int main(int argc, char** argv) {
           self_score[si] = count > 0 ? sum / count : 0.0;
         }
         const slam::Rigid2 off = truth.inverse() * estimate;
-        std::printf("%9.1f %9.1f %7d %8.3f %8.3f %8.3f %14.2f %12.1f\n", t1, t2, si, self_score[si],
+        std::printf("%9.1f %9.1f %7d %8.3f %8.3f %8.3f %14.2f %12.1f", t1, t2, si, self_score[si],
                     exact.ok ? exact.score : 0.0,
                     best.ok ? best.score : 0.0, off.norm(), std::abs(off.theta) * 180.0 / std::numbers::pi);
+        if (search_window_m > 0.0) {
+          slam::FastMatchOptions wide;
+          wide.linear_window_m = search_window_m;
+          wide.angular_window_rad = config.loop_angular_window_rad;
+          wide.min_score = search_min_score;
+          wide.min_angular_step_rad = config.loop_min_angular_step_rad;
+          const auto start = std::chrono::steady_clock::now();
+          const slam::MatchResult found = g->matcher.match(estimate, b.loop_points, wide);
+          const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+          if (found.ok) {
+            const slam::Rigid2 err = truth.inverse() * found.pose;
+            std::printf(" %8.3f %10.2f %9.1f %7.1f", found.score, err.norm(), std::abs(err.theta) * 180.0 / std::numbers::pi, ms);
+          } else {
+            std::printf(" %8s %10s %9s %7.1f", "none", "-", "-", ms);
+          }
+        }
+        std::printf("\n");
         ++printed;
         break;  // the first (oldest) finished submap holding the first node
       }

@@ -4,6 +4,8 @@
 //
 //   bench-slam [--data DIR] [--datasets intel,aces,...] [--modes off,on] [--config FILE.yaml]
 //              [--out DIR] [--tum-out DIR] [--seconds S]
+//   With odometry the last column is the log's odometry alone (dead reckoning) under the same
+//   relations: what using the odometry has to improve on.
 //   --tum-out: the trajectories only (no map: peak RSS stays that of the SLAM run itself).
 //   --seconds: only the first S seconds of each log (and the relations inside them), for fast
 //   iteration; the full logs are the benchmark.
@@ -85,6 +87,30 @@ slam::OfflineResult run_excerpt(const std::string& log, slam::Slam& s, double se
   return r;
 }
 
+// The log's own odometry as the trajectory (dead reckoning), scored with the same relations (those
+// inside the first `seconds`, if > 0): what the SLAM with odometry has to improve on. Runs in the
+// parent, outside the child's measured time and memory.
+eval::slam::RelationMetric odometry_alone(const std::string& log, const std::string& relations_path, double seconds) {
+  std::vector<slam::StampedPose2> trajectory;
+  carmen::Reader reader(log);
+  carmen::LaserRecord record;
+  std::int64_t first = 0;
+  bool any = false;
+  while (reader.next(record)) {
+    if (!any) first = record.stamp_ns;
+    any = true;
+    if (seconds > 0.0 && static_cast<double>(record.stamp_ns - first) * 1e-9 > seconds) break;
+    if (record.odometry)
+      trajectory.push_back({record.stamp_ns, slam::Rigid2{record.odometry->x, record.odometry->y, record.odometry->theta}});
+  }
+  auto relations = eval::slam::read_relations(relations_path);
+  if (seconds > 0.0 && !trajectory.empty()) {
+    const std::int64_t end = trajectory.back().stamp_ns + 1'000'000;
+    std::erase_if(relations, [&](const eval::slam::Relation& x) { return x.t1_ns > end || x.t2_ns > end; });
+  }
+  return eval::slam::relation_metric(trajectory, relations);
+}
+
 void run_child(const Dataset& d, const std::string& dir, bool odometry, const slam::SlamConfig& base,
                const std::string& out_dir, const std::string& tum_dir, double seconds, int fd) {
   slam::SlamConfig config = base;
@@ -148,9 +174,9 @@ int main(int argc, char** argv) {
     if (!out_dir.empty()) fs::create_directories(out_dir);
     if (!tum_dir.empty()) fs::create_directories(tum_dir);
     std::printf("data: %s\n", data.c_str());
-    std::printf("%-18s %-5s %-21s %-21s %-15s %-15s %8s %8s %8s %7s %6s %6s %10s\n", "dataset", "odom", "trans err m (ours)",
-                "trans err m (carto)", "rot deg (ours)", "rot deg (carto)", "ratio", "cpu", "carto", "RSS MB", "loops",
-                "nodes", "relations");
+    std::printf("%-18s %-5s %-21s %-21s %-15s %-15s %8s %8s %8s %7s %6s %6s %10s  %s\n", "dataset", "odom",
+                "trans err m (ours)", "trans err m (carto)", "rot deg (ours)", "rot deg (carto)", "ratio", "cpu", "carto",
+                "RSS MB", "loops", "nodes", "relations", "odometry alone m / deg");
     int failures = 0;
     for (const auto& d : kDatasets) {
       if (("," + datasets + ",").find("," + d.name + ",") == std::string::npos) continue;
@@ -214,10 +240,17 @@ int main(int argc, char** argv) {
         // figure to compare on a shared machine).
         const double cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
                            1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-        std::printf("%-18s %-5s %-21s %-21s %-15s %-15s %7.1fx %7.1fx %8s %7.0f %6.0f %6.0f %5.0f/%-4.0f%s\n", d.title.c_str(),
-                    odom ? "on" : "off", ours_t, carto_t, ours_r, carto_r, dur / wall, dur / std::max(cpu, 1e-3),
-                    carto_ratio,
-                    static_cast<double>(ru.ru_maxrss) / 1024.0, loops, nodes, n, n + missing, t <= d.carto_t ? "" : "  (worse)");
+        // With odometry: the log's odometry alone, scored the same way (in this process, after the
+        // child: not in its time or memory).
+        char alone[48] = "-";
+        if (odom) {
+          const auto a = odometry_alone(data + "/" + d.log, data + "/" + d.relations, seconds);
+          if (a.relations > 0) std::snprintf(alone, sizeof alone, "%.4f / %.3f", a.translation_m.mean, a.rotation_deg.mean);
+        }
+        std::printf("%-18s %-5s %-21s %-21s %-15s %-15s %7.1fx %7.1fx %8s %7.0f %6.0f %6.0f %5.0f/%-4.0f  %-22s%s\n",
+                    d.title.c_str(), odom ? "on" : "off", ours_t, carto_t, ours_r, carto_r, dur / wall,
+                    dur / std::max(cpu, 1e-3), carto_ratio, static_cast<double>(ru.ru_maxrss) / 1024.0, loops, nodes, n,
+                    n + missing, alone, t <= d.carto_t ? "" : "  (worse)");
         std::fflush(stdout);
       }
     }
