@@ -128,7 +128,7 @@ void run_child(const Dataset& d, const std::string& dir, bool odometry, const sl
     << m.rotation_deg.std << " n " << m.relations << " missing " << m.missing << " dur " << r.data_duration_s
     << " scans " << r.scans_read << " accepted " << r.counters.scans_accepted << " nodes " << r.counters.nodes
     << " submaps " << r.counters.submaps << " loops " << r.counters.loop_closures << " searches "
-    << r.counters.loop_searches << " odom_distrusted " << r.counters.odometry_distrusted << " odom_proven " << r.counters.odometry_proven
+    << r.counters.loop_searches << " odom_distrusted " << r.counters.odometry_distrusted << " odom_proven " << r.counters.odometry_proven << " odom_vindicated " << r.counters.odometry_vindicated
     << " matcher_builds " << s.graph().stats().matcher_builds << " graph_mb "
     << static_cast<double>(s.memory_bytes()) / (1024.0 * 1024.0) << "\n";
   std::fprintf(stderr, "%s %s: %s", d.name.c_str(), odometry ? "on" : "off", o.str().c_str());

@@ -70,6 +70,10 @@ int main(int argc, char** argv) {
       spdlog::warn("{} flydar/scan messages skipped: not a PlanarScan", result.undecodable_messages);
     if (result.file_problems) spdlog::warn("{} damaged parts of the recording skipped", result.file_problems);
     if (c.odometry_ignored) spdlog::warn("odometry ignored at {} scans (invalid or jumping)", c.odometry_ignored);
+    if (c.odometry_distrusted || c.odometry_vindicated || c.odometry_proven)
+      spdlog::info("odometry: proven at {} scans; disagreeing with the motion so far at {}, of which {} matched better "
+                   "from the odometry's pose and used it",
+                   c.odometry_proven, c.odometry_distrusted + c.odometry_vindicated, c.odometry_vindicated);
     if (!trajectory_out.empty()) {
       slam::write_tum(trajectory_out, result.trajectory);
       spdlog::info("trajectory: {} ({} poses)", trajectory_out, result.trajectory.size());

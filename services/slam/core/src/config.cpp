@@ -32,6 +32,7 @@ void load_slam_config(ConfigMap& m, SlamConfig& c) {
       .get("odometry_max_disagreement_m", c.odometry_max_disagreement_m, 0.0, 1e3)
       .get("odometry_max_disagreement_rad", c.odometry_max_disagreement_rad, 0.0, 7.0)
       .get("odometry_disagreement_prior_scale", c.odometry_disagreement_prior_scale, 0.0, 1e3)
+      .get("odometry_disagreement_match_both", c.odometry_disagreement_match_both)
       .get("odometry_trust_rotation_rad", c.odometry_trust_rotation_rad, 0.0, 1.0)
       .get("odometry_trust_scans", c.odometry_trust_scans, 1, 100000)
       .get("odometry_trust_scale", c.odometry_trust_scale, 0.0, 1e4)

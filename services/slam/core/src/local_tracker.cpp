@@ -125,6 +125,7 @@ LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std:
     } else {
       // Not trusted: search around the extrapolation, in a window that reaches the odometry's pose.
       p.odometry_distrusted = true;
+      p.odometry_pose = from_odometry;
       odometry_gap_m = disagreement.norm() + config_.correlative_linear_window_m;
     }
   }
@@ -200,37 +201,61 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   const auto match_points = [&](const RangeData& d) {
     return adaptive_voxel_filter(d.returns, config_.match_points_min, static_cast<float>(config_.match_voxel_max_m));
   };
+  bool vindicated = false;
   if (const Submap* target = submaps_.target()) {
     const PointCloud points = match_points(*scan);
     const FastMatchOptions& co = predicted.search;
-    Rigid2 start = prediction;
-    if (co.linear_window_m > 0.0 || co.angular_window_rad > 0.0) {
-      const MatchResult coarse = target_matcher(*target).match(prediction, points, co);
-      if (coarse.ok) start = coarse.pose;
-    }
-    RefineOptions ro;
-    ro.occupied_weight = config_.refine_occupied_weight;
-    ro.translation_weight = predicted.refine_translation_weight;
-    ro.rotation_weight = predicted.refine_rotation_weight;
-    ro.max_iterations = config_.refine_max_iterations;
-    ro.unknown_probability = static_cast<float>(config_.local_unknown_probability);
-    // Start from the correlative result; prior: the predicted translation, the correlative angle.
-    const Rigid2 prior{prediction.x, prediction.y, start.theta};
-    MatchResult refined = refine_match(target->grid, prior, start, points, ro);
-    // De-skew again with the velocity the match implies, and refine from the match.
     const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
-    for (int i = 0; timed && have_pose_ && dt > 0.0 && dt <= config_.velocity_max_gap_s && i < config_.deskew_refinements;
-         ++i) {
-      deskewed = deskew(data, twist_between(last_pose_, refined.pose, dt));
-      scan = &deskewed;
-      refined = refine_match(target->grid, prior, refined.pose, match_points(*scan), ro);
+    // Correlative search around `centre`, then the refinement (prior: the centre's translation,
+    // the correlative angle), then optionally de-skewed again with the velocity the match implies.
+    struct Match {
+      MatchResult refined;
+      std::optional<RangeData> deskewed;  // when de-skewed again
+    };
+    const auto match_from = [&](const Rigid2& centre) {
+      Match m;
+      Rigid2 start = centre;
+      if (co.linear_window_m > 0.0 || co.angular_window_rad > 0.0) {
+        const MatchResult coarse = target_matcher(*target).match(centre, points, co);
+        if (coarse.ok) start = coarse.pose;
+      }
+      RefineOptions ro;
+      ro.occupied_weight = config_.refine_occupied_weight;
+      ro.translation_weight = predicted.refine_translation_weight;
+      ro.rotation_weight = predicted.refine_rotation_weight;
+      ro.max_iterations = config_.refine_max_iterations;
+      ro.unknown_probability = static_cast<float>(config_.local_unknown_probability);
+      const Rigid2 prior{centre.x, centre.y, start.theta};
+      m.refined = refine_match(target->grid, prior, start, points, ro);
+      for (int i = 0; timed && have_pose_ && dt > 0.0 && dt <= config_.velocity_max_gap_s && i < config_.deskew_refinements;
+           ++i) {
+        m.deskewed = deskew(data, twist_between(last_pose_, m.refined.pose, dt));
+        m.refined = refine_match(target->grid, prior, m.refined.pose, match_points(*m.deskewed), ro);
+      }
+      return m;
+    };
+    Match match = match_from(prediction);
+    Rigid2 centre = prediction;
+    if (predicted.odometry_distrusted && config_.odometry_disagreement_match_both) {
+      // Either may be right (a turn that ends between two scans leaves the extrapolation turning):
+      // the better-scoring match decides.
+      Match other = match_from(predicted.odometry_pose);
+      if (other.refined.score > match.refined.score) {
+        match = std::move(other);
+        centre = predicted.odometry_pose;
+        vindicated = true;
+      }
     }
-    pose = refined.pose;
-    result.score = refined.score;
+    if (match.deskewed) {
+      deskewed = std::move(*match.deskewed);
+      scan = &deskewed;
+    }
+    pose = match.refined.pose;
+    result.score = match.refined.score;
     if (have_pose_) {
       // A match implying an impossible speed is a wrong match: reject the scan.
-      const double dt_jump = std::max(ns_to_s(stamp_ns - last_stamp_ns_), 0.05);
-      const Rigid2 jump = prediction.inverse() * pose;
+      const double dt_jump = std::max(dt, 0.05);
+      const Rigid2 jump = centre.inverse() * pose;
       if (jump.norm() > config_.max_speed_m_s * dt_jump + co.linear_window_m + 0.5 ||
           std::abs(jump.theta) > config_.max_turn_rate_rad_s * dt_jump + co.angular_window_rad) {
         result.reject_reason = "huge_jump";
@@ -240,7 +265,8 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   }
   result.ok = true;
   result.local_pose = pose;
-  result.odometry_distrusted = predicted.odometry_distrusted;
+  result.odometry_distrusted = predicted.odometry_distrusted && !vindicated;
+  result.odometry_vindicated = vindicated;
   result.odometry_proven = predicted.odometry_proven;
 
   if (predicted.trusted_odometry && have_pose_ && odometry && last_odometry_) {

@@ -9,6 +9,7 @@
 #include <random>
 #include <utility>
 
+#include "flydar/common/frames.hpp"
 #include "flydar/common/time.hpp"
 #include "flydar/slam/deskew.hpp"
 #include "flydar/slam/local_tracker.hpp"
@@ -273,6 +274,42 @@ TEST(Slam, DistrustsOdometryThatDisagreesWithTheMotionSoFar) {
   EXPECT_NEAR(r.pose.y, 0.0, 0.02);
   EXPECT_EQ(slam.counters().odometry_distrusted, 1u);
   EXPECT_EQ(slam.counters().odometry_ignored, 0u);  // not an impossible speed
+}
+
+TEST(Slam, TakesDisagreeingOdometryWhenItsMatchScoresHigher) {
+  // The sensor turns 0.3 rad a scan on the spot, then turns back: the extrapolation keeps turning,
+  // the odometry (right) disagrees by 0.6 rad, beyond odometry_max_disagreement_rad, and beyond the
+  // search window around the extrapolation. Matched from both, the odometry's match scores higher
+  // and is taken (odometry_disagreement_match_both); without it the scan is matched around the
+  // extrapolation and ends up off.
+  for (const bool both : {true, false}) {
+    SlamConfig config;
+    config.use_odometry = true;
+    config.odometry_disagreement_match_both = both;
+    Slam slam(config);
+    static const auto world = test::make_room();
+    std::mt19937 rng(1);
+    std::int64_t t = 1'000'000'000;
+    double yaw = 0.0;
+    ScanResult last;
+    for (int i = 0; i < 12; ++i, t += 100'000'000) {
+      if (i > 0) yaw += i < 11 ? 0.3 : -0.3;  // the first scan sets the frame
+      Scan s = test::make_scan(world, {0.0, 0.0, yaw}, t, {}, rng);
+      s.odometry = Rigid2{0.0, 0.0, yaw};
+      last = slam.add_scan(s);
+      ASSERT_TRUE(last.accepted) << i;
+    }
+    const double error = std::abs(wrap_pi(last.pose.theta - yaw));
+    if (both) {
+      EXPECT_EQ(slam.counters().odometry_vindicated, 1u);
+      EXPECT_EQ(slam.counters().odometry_distrusted, 0u);
+      EXPECT_LT(error, 0.01);
+    } else {
+      EXPECT_EQ(slam.counters().odometry_vindicated, 0u);
+      EXPECT_EQ(slam.counters().odometry_distrusted, 1u);
+      EXPECT_GT(error, 0.1);
+    }
+  }
 }
 
 TEST(Slam, ProvesOdometryWhoseRotationAgreesWithTheScans) {

@@ -92,6 +92,10 @@ struct SlamConfig {
   double odometry_max_disagreement_m = 0.3;
   double odometry_max_disagreement_rad = 0.35;
   double odometry_disagreement_prior_scale = 1.0;  // the priors then (0: none, either may be right)
+  // Then also match from the odometry's pose, and take that match (and the odometry, into the
+  // graph) if it scores higher: a turn that ends between two scans leaves the extrapolation
+  // turning (Freiburg hospital at 2226 s: extrapolated -16 deg, odometry +15 deg, truth with the odometry).
+  bool odometry_disagreement_match_both = true;
   // Odometry proven good: while the median, over the last odometry_trust_scans scans, of the
   // disagreement between the odometry's rotation and the matched rotation per scan is below
   // odometry_trust_rotation_rad, the translation priors towards trusted odometry are scaled by

@@ -32,6 +32,9 @@ struct LocalResult {
   bool ok = false;
   std::string reject_reason;  // when !ok: "huge_jump", "too_few_points"
   bool odometry_distrusted = false;  // the odometry disagreed with the motion so far: not used
+  // It disagreed, but the match from the odometry's pose scored higher than the one from the
+  // extrapolation (odometry_disagreement_match_both): the odometry's match is taken and used.
+  bool odometry_vindicated = false;
   bool odometry_proven = false;      // predicted from odometry proven good (odometry_trust_*)
   Rigid2 local_pose;
   double score = 0.0;         // mean probability of the matched points (0 before the first submap)
@@ -58,6 +61,7 @@ class LocalTracker {
     bool trusted_odometry = false;
     bool odometry_distrusted = false;
     bool odometry_proven = false;
+    Rigid2 odometry_pose;  // when odometry_distrusted: the pose the odometry predicts
   };
   // `timed_scan`: the scan has per-point times (velocity_median_scans applies only to scans without).
   Prediction predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry, bool timed_scan) const;

@@ -48,6 +48,7 @@ struct SlamCounters {
   std::uint64_t odometry_ignored = 0;  // invalid or jumping odometry
   std::uint64_t time_gaps = 0;         // gaps over 10 s (accepted)
   std::uint64_t odometry_distrusted = 0;  // odometry disagreeing with the motion so far: not used
+  std::uint64_t odometry_vindicated = 0;  // disagreeing, but its match scored higher: used
   std::uint64_t odometry_proven = 0;      // scans predicted from odometry proven good (stronger prior)
   std::uint64_t nodes = 0;
   std::uint64_t submaps = 0;
