@@ -3,9 +3,12 @@
 // so that its wall time, CPU time and peak RSS are its own.
 //
 //   bench-slam [--data DIR] [--datasets intel,aces,...] [--modes off,on] [--config FILE.yaml]
-//              [--out DIR] [--tum-out DIR] [--seconds S]
+//              [--out DIR] [--tum-out DIR] [--trace-out DIR] [--seconds S]
 //   With odometry the last column is the log's odometry alone (dead reckoning) under the same
 //   relations: what using the odometry has to improve on.
+//   --trace-out: a CSV per run, one line per scan: the local tracker's prediction and match beside
+//   the odometry (where a run stalls, slips or distrusts its odometry); written by the child, so
+//   its time counts in the run's.
 //   --tum-out: the trajectories only (no map: peak RSS stays that of the SLAM run itself).
 //   --seconds: only the first S seconds of each log (and the relations inside them), for fast
 //   iteration; the full logs are the benchmark.
@@ -17,9 +20,12 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -61,15 +67,25 @@ std::string default_data_dir() {
 
 // Child: runs one dataset and prints "key value" lines to fd.
 // The first `seconds` of a log (0: all of it), as slam::run_offline() runs it.
-slam::OfflineResult run_excerpt(const std::string& log, slam::Slam& s, double seconds) {
-  if (seconds <= 0.0) return slam::run_offline(log, s);
+// With `trace` (a CSV file name): one line per scan, the local tracker's view of it (see --help).
+slam::OfflineResult run_excerpt(const std::string& log, slam::Slam& s, double seconds, const std::string& trace = {}) {
+  if (seconds <= 0.0 && trace.empty()) return slam::run_offline(log, s);
+  std::FILE* out = nullptr;
+  if (!trace.empty()) {
+    out = std::fopen(trace.c_str(), "w");
+    if (!out) throw std::runtime_error("cannot write '" + trace + "'");
+    std::fprintf(out,
+                 "stamp_s,accepted,prediction,odometry_dx,odometry_dy,odometry_dtheta_deg,predicted_dx,predicted_dy,"
+                 "predicted_dtheta_deg,matched_dx,matched_dy,matched_dtheta_deg,score,window_m,node,loop_closed\n");
+  }
+  std::optional<slam::Rigid2> previous_local, previous_odometry;
   slam::OfflineResult r;
   carmen::Reader reader(log);
   carmen::LaserRecord record;
   std::int64_t first = 0, last = 0;
   while (reader.next(record)) {
     if (r.scans_read == 0) first = record.stamp_ns;
-    if (static_cast<double>(record.stamp_ns - first) * 1e-9 > seconds) break;
+    if (seconds > 0.0 && static_cast<double>(record.stamp_ns - first) * 1e-9 > seconds) break;
     slam::Scan scan;
     scan.stamp_ns = record.stamp_ns;
     scan.ranges_m = std::move(record.ranges_m);
@@ -77,9 +93,30 @@ slam::OfflineResult run_excerpt(const std::string& log, slam::Slam& s, double se
     scan.range_max_m = record.range_max_m;
     if (record.odometry) scan.odometry = slam::Rigid2{record.odometry->x, record.odometry->y, record.odometry->theta};
     last = std::max(last, scan.stamp_ns);
-    s.add_scan(scan);
+    const slam::ScanResult result = s.add_scan(scan);
     ++r.scans_read;
+    if (out) {
+      // Motions since the previous accepted scan, each in the frame of its own previous pose.
+      const auto delta = [](const std::optional<slam::Rigid2>& from, const slam::Rigid2& to) {
+        return from ? from->inverse() * to : slam::Rigid2{std::nan(""), std::nan(""), std::nan("")};
+      };
+      const double deg = 180.0 / std::numbers::pi;
+      const slam::Rigid2 nan{std::nan(""), std::nan(""), std::nan("")};
+      const slam::Rigid2 od = scan.odometry ? delta(previous_odometry, *scan.odometry) : nan;
+      const slam::Rigid2 pd = result.accepted ? delta(previous_local, result.predicted_local_pose) : nan;
+      const slam::Rigid2 md = result.accepted ? delta(previous_local, result.local_pose) : nan;
+      std::fprintf(out, "%.6f,%d,%s,%.4f,%.4f,%.3f,%.4f,%.4f,%.3f,%.4f,%.4f,%.3f,%.4f,%.3f,%d,%d\n",
+                   static_cast<double>(scan.stamp_ns) * 1e-9, result.accepted ? 1 : 0,
+                   result.accepted ? result.prediction_source : result.reject_reason.c_str(), od.x, od.y, od.theta * deg,
+                   pd.x, pd.y, pd.theta * deg, md.x, md.y, md.theta * deg, result.match_score, result.search_window_m,
+                   result.node_added ? 1 : 0, result.loop_closed ? 1 : 0);
+      if (result.accepted) {
+        previous_local = result.local_pose;
+        previous_odometry = scan.odometry;
+      }
+    }
   }
+  if (out && std::fclose(out) != 0) throw std::runtime_error("cannot write '" + trace + "'");
   s.finish();
   r.trajectory = slam::to_stamped(s.trajectory());
   r.counters = s.counters();
@@ -112,11 +149,14 @@ eval::slam::RelationMetric odometry_alone(const std::string& log, const std::str
 }
 
 void run_child(const Dataset& d, const std::string& dir, bool odometry, const slam::SlamConfig& base,
-               const std::string& out_dir, const std::string& tum_dir, double seconds, int fd) {
+               const std::string& out_dir, const std::string& tum_dir, const std::string& trace_dir, double seconds,
+               int fd) {
   slam::SlamConfig config = base;
   config.use_odometry = odometry;
   slam::Slam s(config);
-  const auto r = run_excerpt(dir + "/" + d.log, s, seconds);
+  const std::string trace =
+      trace_dir.empty() ? std::string{} : trace_dir + "/" + d.name + (odometry ? "-odom" : "-noodom") + ".trace.csv";
+  const auto r = run_excerpt(dir + "/" + d.log, s, seconds, trace);
   auto relations = eval::slam::read_relations(dir + "/" + d.relations);
   if (seconds > 0.0 && !r.trajectory.empty()) {
     const std::int64_t end = r.trajectory.back().stamp_ns + 1'000'000;
@@ -155,7 +195,7 @@ int main(int argc, char** argv) {
   return cli::guarded_main("bench-slam", [&] {
     CLI::App app{"SLAM benchmark on the Kümmerle et al. 2009 datasets, beside Cartographer"};
     std::string data = default_data_dir(), datasets = "intel,aces,mit-csail,fr079,fr-clinic", modes = "off,on";
-    std::string config_path, out_dir, tum_dir;
+    std::string config_path, out_dir, tum_dir, trace_dir;
     double seconds = 0.0;
     app.add_option("--data", data, "benchmark folder")->capture_default_str();
     app.add_option("--datasets", datasets, "comma-separated names")->capture_default_str();
@@ -163,6 +203,10 @@ int main(int argc, char** argv) {
     app.add_option("--config", config_path, "SLAM configuration YAML (default: built-in defaults)");
     app.add_option("--out", out_dir, "folder for trajectories (TUM) and map pictures (PNG)");
     app.add_option("--tum-out", tum_dir, "folder for the trajectories (TUM) only, no maps");
+    app.add_option("--trace-out", trace_dir,
+                   "folder for a per-scan trace (CSV) of each run: the odometry's, predicted and matched motion "
+                   "since the previous accepted scan (each in the frame of its previous pose), score, search window, "
+                   "where the prediction came from, node and loop closure");
     app.add_option("--seconds", seconds, "only the first S seconds of each log (0: all)")->check(CLI::NonNegativeNumber);
     if (auto rc = cli::parse(app, argc, argv)) return *rc;
     slam::SlamConfig config;
@@ -173,6 +217,7 @@ int main(int argc, char** argv) {
     }
     if (!out_dir.empty()) fs::create_directories(out_dir);
     if (!tum_dir.empty()) fs::create_directories(tum_dir);
+    if (!trace_dir.empty()) fs::create_directories(trace_dir);
     std::printf("data: %s\n", data.c_str());
     std::printf("%-18s %-5s %-21s %-21s %-15s %-15s %8s %8s %8s %7s %6s %6s %10s  %s\n", "dataset", "odom",
                 "trans err m (ours)", "trans err m (carto)", "rot deg (ours)", "rot deg (carto)", "ratio", "cpu", "carto",
@@ -190,7 +235,7 @@ int main(int argc, char** argv) {
         if (pid == 0) {
           ::close(fds[0]);
           try {
-            run_child(d, data, odom, config, out_dir, tum_dir, seconds, fds[1]);
+            run_child(d, data, odom, config, out_dir, tum_dir, trace_dir, seconds, fds[1]);
           } catch (const std::exception& e) {
             std::fprintf(stderr, "bench-slam: %s: %s\n", d.name.c_str(), e.what());
             std::_Exit(2);

@@ -192,6 +192,9 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   const Prediction predicted = predict(stamp_ns, odometry, has_times);
   const Rigid2& prediction = predicted.pose;
   Rigid2 pose = prediction;
+  result.prediction = prediction;
+  result.linear_window_m = predicted.search.linear_window_m;
+  result.odometry_trusted = predicted.trusted_odometry;
   // De-skew with the velocity so far (scans with per-point times only).
   const bool timed = config_.deskew && has_times;
   const std::optional<Twist2> twist = timed && have_pose_ ? velocity(stamp_ns) : std::nullopt;

@@ -75,6 +75,18 @@ ScanResult Slam::add_scan(const Scan& scan) {
   ScanResult result;
   result.accepted = true;
   result.match_score = local.score;
+  result.local_pose = local.local_pose;
+  result.predicted_local_pose = local.prediction;
+  result.search_window_m = local.linear_window_m;
+  if (local.odometry_vindicated) {
+    result.prediction_source = "vindicated";
+  } else if (local.odometry_distrusted) {
+    result.prediction_source = "distrusted";
+  } else if (local.odometry_proven) {
+    result.prediction_source = "odometry_proven";
+  } else if (local.odometry_trusted) {
+    result.prediction_source = "odometry";
+  }
   if (local.node) {
     result.node_added = true;
     graph_.add_node(scan.stamp_ns, std::move(*local.node), odometry, &result.loop_closed);

@@ -273,6 +273,8 @@ TEST(Slam, DistrustsOdometryThatDisagreesWithTheMotionSoFar) {
   EXPECT_NEAR(r.pose.x, 0.0, 0.02);
   EXPECT_NEAR(r.pose.y, 0.0, 0.02);
   EXPECT_EQ(slam.counters().odometry_distrusted, 1u);
+  EXPECT_STREQ(r.prediction_source, "distrusted");
+  EXPECT_NEAR(r.predicted_local_pose.x, 0.0, 0.05);  // the extrapolation of a sensor standing still, not 0.8
   EXPECT_EQ(slam.counters().odometry_ignored, 0u);  // not an impossible speed
 }
 
@@ -304,10 +306,12 @@ TEST(Slam, TakesDisagreeingOdometryWhenItsMatchScoresHigher) {
       EXPECT_EQ(slam.counters().odometry_vindicated, 1u);
       EXPECT_EQ(slam.counters().odometry_distrusted, 0u);
       EXPECT_LT(error, 0.01);
+      EXPECT_STREQ(last.prediction_source, "vindicated");
     } else {
       EXPECT_EQ(slam.counters().odometry_vindicated, 0u);
       EXPECT_EQ(slam.counters().odometry_distrusted, 1u);
       EXPECT_GT(error, 0.1);
+      EXPECT_STREQ(last.prediction_source, "distrusted");
     }
   }
 }
@@ -322,16 +326,20 @@ TEST(Slam, ProvesOdometryWhoseRotationAgreesWithTheScans) {
     config.use_odometry = true;
     Slam slam(config);
     std::int64_t t = 1'000'000'000;
+    ScanResult last;
     for (int i = 0; i < 80; ++i, t += 100'000'000) {
       Scan s = simple_scan(t);
       s.odometry = Rigid2{0.0, 0.0, turn * i};
-      ASSERT_TRUE(slam.add_scan(s).accepted);
+      last = slam.add_scan(s);
+      ASSERT_TRUE(last.accepted);
     }
     if (turn == 0.0) {
       EXPECT_GE(slam.counters().odometry_proven, 25u);
       EXPECT_LE(slam.counters().odometry_proven, 30u);
+      EXPECT_STREQ(last.prediction_source, "odometry_proven");
     } else {
       EXPECT_EQ(slam.counters().odometry_proven, 0u);
+      EXPECT_STREQ(last.prediction_source, "odometry");
     }
     EXPECT_EQ(slam.counters().odometry_distrusted, 0u);
   }

@@ -38,6 +38,11 @@ struct LocalResult {
   bool odometry_proven = false;      // predicted from odometry proven good (odometry_trust_*)
   Rigid2 local_pose;
   double score = 0.0;         // mean probability of the matched points (0 before the first submap)
+  // For per-scan traces: the predicted pose (local frame), the search's linear window, and whether
+  // the prediction was the odometry's.
+  Rigid2 prediction;
+  double linear_window_m = 0.0;
+  bool odometry_trusted = false;
   std::optional<NodeInfo> node;
 };
 

@@ -33,6 +33,14 @@ struct ScanResult {
   double match_score = 0.0;
   bool node_added = false;
   bool loop_closed = false;
+  // The local tracker's view, for per-scan traces (local frame: before any loop closure).
+  Rigid2 local_pose;
+  Rigid2 predicted_local_pose;
+  double search_window_m = 0.0;
+  // What the prediction was: "extrapolation" (no odometry), "odometry", "odometry_proven",
+  // "distrusted" (odometry disagreeing, matched around the extrapolation), "vindicated" (the
+  // odometry's match scored higher and was taken).
+  const char* prediction_source = "extrapolation";
 };
 
 struct TrajectoryPose {
