@@ -60,9 +60,10 @@ int main(int argc, char** argv) {
     }
     progress.finish(std::to_string(result.scans_read) + " scans");
     const auto c = result.counters;
-    spdlog::info("{} scans read, {} accepted, {} nodes, {} submaps, {} loop closures ({} searches), {} optimisations",
+    spdlog::info("{} scans read, {} accepted, {} nodes, {} submaps, {} loop closures ({} searches; {} of them across long "
+                 "loops, {} wide searches), {} optimisations",
                  result.scans_read, c.scans_accepted, c.nodes, c.submaps, c.loop_closures, c.loop_searches,
-                 c.optimizations);
+                 c.wide_loop_closures, c.wide_loop_searches, c.optimizations);
     for (const auto& [reason, n] : c.rejected) spdlog::warn("rejected {} scans: {}", n, reason);
     for (const auto& [reason, n] : c.points_dropped) spdlog::info("dropped {} points: {}", n, reason);
     if (result.malformed_lines) spdlog::warn("{} malformed lines skipped", result.malformed_lines);

@@ -51,6 +51,41 @@ const LoopGrids& PoseGraph::loop_grids_of(int si) {
   return *gs.loop_grids;
 }
 
+std::optional<Rigid2> PoseGraph::match_in_submap(int node_index, int si, double window_m, double min_score) {
+  GraphSubmap& gs = submaps_[static_cast<std::size_t>(si)];
+  const GraphNode& node = nodes_[static_cast<std::size_t>(node_index)];
+  const Rigid2 submap_local = gs.submap->local_pose();
+  const Rigid2 guess = submap_local * (gs.global_pose.inverse() * node.global_pose);  // T_grid_node
+  FastMatchOptions fo;
+  fo.linear_window_m = window_m;
+  fo.angular_window_rad = config_.loop_angular_window_rad;
+  fo.min_score = min_score;
+  fo.min_angular_step_rad = config_.loop_min_angular_step_rad;
+  const LoopGrids& grids = loop_grids_of(si);
+  const MatchResult coarse = grids.matcher.match(guess, node.loop_points, fo);
+  if (!coarse.ok) return std::nullopt;
+  RefineOptions ro;
+  ro.occupied_weight = 20.0;
+  ro.translation_weight = 10.0;
+  ro.rotation_weight = 1.0;
+  ro.max_iterations = config_.refine_max_iterations;
+  const MatchResult fine = refine_match(grids.grid, coarse.pose, coarse.pose, node.loop_points, ro);
+  return submap_local.inverse() * fine.pose;
+}
+
+void PoseGraph::add_loop_constraint(int si, int node_index, const Rigid2& T_submap_node) {
+  RelativeConstraint c;
+  c.kind = RelativeConstraint::Kind::SubmapNode;
+  c.a = si;
+  c.b = node_index;
+  c.T_a_b = T_submap_node;
+  c.translation_weight = config_.loop_translation_weight;
+  c.rotation_weight = config_.loop_rotation_weight;
+  c.huber_scale = config_.loop_huber_scale;
+  constraints_.push_back(c);
+  ++stats_.loop_closures;
+}
+
 bool PoseGraph::search(int node_index, int submap_index_) {
   GraphSubmap& gs = submaps_[submap_index_];
   const GraphNode& node = nodes_[node_index];
@@ -58,34 +93,75 @@ bool PoseGraph::search(int node_index, int submap_index_) {
   if ((gs.global_pose.inverse() * node.global_pose).norm() > config_.loop_max_distance_m) return false;
   if (!sample(gs)) return false;
   ++stats_.loop_searches;
-  const Rigid2 submap_local = gs.submap->local_pose();
-  const Rigid2 guess = submap_local * (gs.global_pose.inverse() * node.global_pose);  // T_grid_node
-  FastMatchOptions fo;
-  fo.linear_window_m = config_.loop_linear_window_m;
-  fo.angular_window_rad = config_.loop_angular_window_rad;
-  fo.min_score = config_.loop_min_score;
-  fo.min_angular_step_rad = config_.loop_min_angular_step_rad;
-  const LoopGrids& grids = loop_grids_of(submap_index_);
-  const MatchResult coarse = grids.matcher.match(guess, node.loop_points, fo);
-  if (!coarse.ok) return false;
-  RefineOptions ro;
-  ro.occupied_weight = 20.0;
-  ro.translation_weight = 10.0;
-  ro.rotation_weight = 1.0;
-  ro.max_iterations = config_.refine_max_iterations;
-  const MatchResult fine = refine_match(grids.grid, coarse.pose, coarse.pose, node.loop_points, ro);
-  RelativeConstraint c;
-  c.kind = RelativeConstraint::Kind::SubmapNode;
-  c.a = submap_index_;
-  c.b = node_index;
-  c.T_a_b = submap_local.inverse() * fine.pose;
-  c.translation_weight = config_.loop_translation_weight;
-  c.rotation_weight = config_.loop_rotation_weight;
-  c.huber_scale = config_.loop_huber_scale;
-  constraints_.push_back(c);
-  ++stats_.loop_closures;
+  const std::optional<Rigid2> match = match_in_submap(node_index, submap_index_, config_.loop_linear_window_m,
+                                                      config_.loop_min_score);
+  if (!match) return false;
+  add_loop_constraint(submap_index_, node_index, *match);
   loops_since_optimization_ = true;
   return true;
+}
+
+std::vector<std::size_t> agreeing_candidates(const std::vector<WideLoopCandidate>& pool, const WideLoopCandidate& c,
+                                             double max_m, double max_rad) {
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < pool.size(); ++k) {
+    const WideLoopCandidate& o = pool[k];
+    if (o.submap != c.submap || o.node == c.node) continue;
+    const Rigid2 diff = o.correction.inverse() * c.correction;
+    if (diff.norm() <= max_m && std::abs(diff.theta) <= max_rad) out.push_back(k);
+  }
+  return out;
+}
+
+bool PoseGraph::wide_search(int node_index) {
+  const GraphNode& node = nodes_[static_cast<std::size_t>(node_index)];
+  // The nearest finished submaps far enough along the path.
+  std::vector<std::pair<double, int>> near;
+  for (int si = 0; si < static_cast<int>(submaps_.size()); ++si) {
+    const GraphSubmap& gs = submaps_[static_cast<std::size_t>(si)];
+    if (!gs.submap->finished || gs.nodes.empty()) continue;
+    if (node.path_m - nodes_[static_cast<std::size_t>(gs.nodes.back())].path_m < config_.loop_wide_min_path_m) continue;
+    const double d = (gs.global_pose.inverse() * node.global_pose).norm();
+    if (d > config_.loop_max_distance_m + config_.loop_wide_window_m) continue;
+    near.emplace_back(d, si);
+  }
+  std::sort(near.begin(), near.end());
+  if (static_cast<int>(near.size()) > config_.loop_wide_submaps) near.resize(static_cast<std::size_t>(config_.loop_wide_submaps));
+  // Forget candidates of nodes long past.
+  std::erase_if(wide_candidates_, [&](const WideLoopCandidate& c) { return node_index - c.node > config_.loop_wide_memory_nodes; });
+  bool closed = false;
+  for (const auto& [d, si] : near) {
+    ++stats_.wide_loop_searches;
+    const GraphSubmap& gs = submaps_[static_cast<std::size_t>(si)];
+    const Rigid2 estimate = gs.global_pose.inverse() * node.global_pose;  // T_submap_node
+    const std::optional<Rigid2> match =
+        match_in_submap(node_index, si, config_.loop_wide_window_m, config_.loop_wide_min_score);
+    if (!match) continue;
+    WideLoopCandidate c;
+    c.node = node_index;
+    c.submap = si;
+    c.T_submap_node = *match;
+    c.correction = c.T_submap_node * estimate.inverse();
+    ++stats_.wide_loop_candidates;
+    const std::vector<std::size_t> agreeing =
+        agreeing_candidates(wide_candidates_, c, config_.loop_wide_agree_m, config_.loop_wide_agree_rad);
+    if (static_cast<int>(agreeing.size()) + 1 >= config_.loop_wide_agree) {
+      const auto add = [&](const WideLoopCandidate& w) {
+        add_loop_constraint(w.submap, w.node, w.T_submap_node);
+        ++stats_.wide_loop_closures;
+      };
+      add(c);
+      for (auto it = agreeing.rbegin(); it != agreeing.rend(); ++it) {
+        add(wide_candidates_[*it]);
+        wide_candidates_.erase(wide_candidates_.begin() + static_cast<std::ptrdiff_t>(*it));
+      }
+      loops_since_optimization_ = true;
+      closed = true;
+    } else {
+      wide_candidates_.push_back(c);
+    }
+  }
+  return closed;
 }
 
 int PoseGraph::add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optional<Rigid2>& odometry,
@@ -96,6 +172,8 @@ int PoseGraph::add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optio
   node.local_pose = info.local_pose;
   node.global_pose = global_from_local_now * info.local_pose;
   node.odometry = odometry;
+  if (!nodes_.empty())
+    node.path_m = nodes_.back().path_m + (nodes_.back().local_pose.inverse() * info.local_pose).norm();
   node.returns = std::move(info.returns);
   node.misses = std::move(info.misses);
   node.loop_points = std::move(info.loop_points);
@@ -160,6 +238,15 @@ int PoseGraph::add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optio
       }
     }
   }
+  if (closed) last_closure_node_ = index;
+  if (config_.loop_wide_window_m > 0.0 && index % config_.loop_wide_every_n_nodes == 0 &&
+      index - last_closure_node_ >= config_.loop_wide_open_nodes) {
+    // An optimisation since the candidates were found moves the estimates they were relative to.
+    if (wide_search(index)) {
+      closed = true;
+      last_closure_node_ = index;
+    }
+  }
   if (loop_closed) *loop_closed = closed;
 
   ++nodes_since_optimization_;
@@ -179,6 +266,7 @@ void PoseGraph::optimize() {
   for (std::size_t i = 0; i < n.size(); ++i) nodes_[i].global_pose = n[i];
   nodes_since_optimization_ = 0;
   loops_since_optimization_ = false;
+  wide_candidates_.clear();  // their corrections were relative to the estimates before
   ++stats_.optimizations;
 }
 

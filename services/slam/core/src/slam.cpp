@@ -162,6 +162,8 @@ SlamCounters Slam::counters() const {
   c.submaps = graph_.submaps().size();
   c.loop_searches = graph_.stats().loop_searches;
   c.loop_closures = graph_.stats().loop_closures;
+  c.wide_loop_searches = graph_.stats().wide_loop_searches;
+  c.wide_loop_closures = graph_.stats().wide_loop_closures;
   c.optimizations = graph_.stats().optimizations;
   return c;
 }

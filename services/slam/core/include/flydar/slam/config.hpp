@@ -111,6 +111,27 @@ struct SlamConfig {
   int branch_depth = 7;
   double loop_max_distance_m = 15.0;  // submaps farther than this from a node are not searched
   double loop_linear_window_m = 5.0;
+  // Loop closure across a long loop, whose drift is beyond loop_linear_window_m (Freiburg hospital:
+  // 26 m after 840 m). Once loop_wide_open_nodes nodes have passed without any loop closure, every
+  // loop_wide_every_n_nodes-th node is searched for in the loop_wide_submaps finished submaps
+  // nearest to it that end at least loop_wide_min_path_m back along the path, within
+  // loop_max_distance_m + loop_wide_window_m, in a window of loop_wide_window_m (0: off). At that
+  // range true and false matches score alike (0.42-0.46 on the hospital), so a match scoring at
+  // least loop_wide_min_score is only a candidate: the loop closes when loop_wide_agree candidates
+  // of different nodes against the same submap agree on the correction (match times estimate^-1,
+  // in the submap's frame) within loop_wide_agree_m and loop_wide_agree_rad. Candidates are
+  // forgotten after loop_wide_memory_nodes nodes, and when the graph is optimised (the estimates
+  // they were relative to moved).
+  double loop_wide_window_m = 30.0;
+  double loop_wide_min_score = 0.42;
+  double loop_wide_min_path_m = 200.0;
+  int loop_wide_open_nodes = 200;
+  int loop_wide_every_n_nodes = 10;
+  int loop_wide_submaps = 8;
+  int loop_wide_agree = 3;
+  double loop_wide_agree_m = 0.5;
+  double loop_wide_agree_rad = 0.035;
+  int loop_wide_memory_nodes = 200;
   double loop_min_angular_step_rad = 0.0035;  // floor on the branch-and-bound angular step
   double loop_angular_window_rad = 0.35;
   double loop_min_score = 0.55;

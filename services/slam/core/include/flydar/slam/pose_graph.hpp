@@ -21,6 +21,7 @@ struct GraphNode {
   Rigid2 local_pose;   // T_local_sensor
   Rigid2 global_pose;  // T_global_sensor
   std::optional<Rigid2> odometry;
+  double path_m = 0.0;  // local path length from the first node
   PointCloud returns;  // sensor frame
   PointCloud misses;
   PointCloud loop_points;
@@ -45,11 +46,28 @@ struct GraphSubmap {
   std::uint64_t last_use = 0;
 };
 
+// A match of the wide loop search (loop_wide_*, config.hpp): a candidate until enough candidates
+// from other nodes agree with it.
+struct WideLoopCandidate {
+  int node = 0;
+  int submap = 0;
+  Rigid2 T_submap_node;  // the match
+  Rigid2 correction;     // the match times the estimate's inverse, in the submap's frame
+};
+
+// Indices of the candidates in `pool` that agree with `c`: the same submap, another node, and a
+// correction within `max_m` and `max_rad` of c's.
+std::vector<std::size_t> agreeing_candidates(const std::vector<WideLoopCandidate>& pool, const WideLoopCandidate& c,
+                                             double max_m, double max_rad);
+
 struct PoseGraphStats {
   std::uint64_t loop_searches = 0;
   std::uint64_t loop_closures = 0;
   std::uint64_t optimizations = 0;
   std::uint64_t matcher_builds = 0;  // loop grids decompressed and built (again, after eviction)
+  std::uint64_t wide_loop_searches = 0;    // loop_wide_*: wide searches,
+  std::uint64_t wide_loop_candidates = 0;  // matches found by them,
+  std::uint64_t wide_loop_closures = 0;    // and confirmed (also counted in loop_closures)
 };
 
 class PoseGraph {
@@ -71,6 +89,12 @@ class PoseGraph {
   int submap_index(const Submap* submap) const;
   bool sample(GraphSubmap& s);
   bool search(int node, int submap);
+  // Branch and bound within `window_m` of the node's estimate in the submap, then the refinement:
+  // T_submap_node, or nothing below `min_score`.
+  std::optional<Rigid2> match_in_submap(int node, int submap, double window_m, double min_score);
+  void add_loop_constraint(int submap, int node, const Rigid2& T_submap_node);
+  // Loop closure across a long loop (loop_wide_*, config.hpp); true if it closed one.
+  bool wide_search(int node);
   // The grid and branch-and-bound grids of a finished submap, from the bounded cache.
   const LoopGrids& loop_grids_of(int submap);
 
@@ -83,6 +107,8 @@ class PoseGraph {
   PoseGraphStats stats_;
   std::size_t matcher_bytes_ = 0;
   std::uint64_t use_clock_ = 0;
+  std::vector<WideLoopCandidate> wide_candidates_;  // not yet confirmed
+  int last_closure_node_ = 0;
 };
 
 }  // namespace flydar::slam

@@ -62,6 +62,8 @@ struct SlamCounters {
   std::uint64_t submaps = 0;
   std::uint64_t loop_searches = 0;
   std::uint64_t loop_closures = 0;
+  std::uint64_t wide_loop_searches = 0;  // across long loops (loop_wide_*); their closures are in
+  std::uint64_t wide_loop_closures = 0;  // loop_closures too
   std::uint64_t optimizations = 0;
 };
 
