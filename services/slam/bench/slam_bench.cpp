@@ -65,6 +65,22 @@ std::string default_data_dir() {
   return std::string(FLYDAR_SOURCE_DIR) + "/../shared/data/slam-benchmark";
 }
 
+std::optional<slam::Rigid2> odometry_of(const carmen::LaserRecord& record) {
+  if (!record.odometry) return std::nullopt;
+  return slam::Rigid2{record.odometry->x, record.odometry->y, record.odometry->theta};
+}
+
+// The relations of `relations_path`; with `seconds` > 0 only those inside the trajectory's time.
+std::vector<eval::slam::Relation> relations_within(const std::string& relations_path,
+                                                   const std::vector<slam::StampedPose2>& trajectory, double seconds) {
+  auto relations = eval::slam::read_relations(relations_path);
+  if (seconds > 0.0 && !trajectory.empty()) {
+    const std::int64_t end = trajectory.back().stamp_ns + 1'000'000;
+    std::erase_if(relations, [&](const eval::slam::Relation& x) { return x.t1_ns > end || x.t2_ns > end; });
+  }
+  return relations;
+}
+
 // Child: runs one dataset and prints "key value" lines to fd.
 // The first `seconds` of a log (0: all of it), as slam::run_offline() runs it.
 // With `trace` (a CSV file name): one line per scan, the local tracker's view of it (see --help).
@@ -91,17 +107,17 @@ slam::OfflineResult run_excerpt(const std::string& log, slam::Slam& s, double se
     scan.ranges_m = std::move(record.ranges_m);
     scan.angles_rad = std::move(record.angles_rad);
     scan.range_max_m = record.range_max_m;
-    if (record.odometry) scan.odometry = slam::Rigid2{record.odometry->x, record.odometry->y, record.odometry->theta};
+    scan.odometry = odometry_of(record);
     last = std::max(last, scan.stamp_ns);
     const slam::ScanResult result = s.add_scan(scan);
     ++r.scans_read;
     if (out) {
       // Motions since the previous accepted scan, each in the frame of its own previous pose.
-      const auto delta = [](const std::optional<slam::Rigid2>& from, const slam::Rigid2& to) {
-        return from ? from->inverse() * to : slam::Rigid2{std::nan(""), std::nan(""), std::nan("")};
+      const slam::Rigid2 nan{std::nan(""), std::nan(""), std::nan("")};
+      const auto delta = [&](const std::optional<slam::Rigid2>& from, const slam::Rigid2& to) {
+        return from ? from->inverse() * to : nan;
       };
       const double deg = 180.0 / std::numbers::pi;
-      const slam::Rigid2 nan{std::nan(""), std::nan(""), std::nan("")};
       const slam::Rigid2 od = scan.odometry ? delta(previous_odometry, *scan.odometry) : nan;
       const slam::Rigid2 pd = result.accepted ? delta(previous_local, result.predicted_local_pose) : nan;
       const slam::Rigid2 md = result.accepted ? delta(previous_local, result.local_pose) : nan;
@@ -137,15 +153,9 @@ eval::slam::RelationMetric odometry_alone(const std::string& log, const std::str
     if (!any) first = record.stamp_ns;
     any = true;
     if (seconds > 0.0 && static_cast<double>(record.stamp_ns - first) * 1e-9 > seconds) break;
-    if (record.odometry)
-      trajectory.push_back({record.stamp_ns, slam::Rigid2{record.odometry->x, record.odometry->y, record.odometry->theta}});
+    if (const auto pose = odometry_of(record)) trajectory.push_back({record.stamp_ns, *pose});
   }
-  auto relations = eval::slam::read_relations(relations_path);
-  if (seconds > 0.0 && !trajectory.empty()) {
-    const std::int64_t end = trajectory.back().stamp_ns + 1'000'000;
-    std::erase_if(relations, [&](const eval::slam::Relation& x) { return x.t1_ns > end || x.t2_ns > end; });
-  }
-  return eval::slam::relation_metric(trajectory, relations);
+  return eval::slam::relation_metric(trajectory, relations_within(relations_path, trajectory, seconds));
 }
 
 void run_child(const Dataset& d, const std::string& dir, bool odometry, const slam::SlamConfig& base,
@@ -157,12 +167,8 @@ void run_child(const Dataset& d, const std::string& dir, bool odometry, const sl
   const std::string trace =
       trace_dir.empty() ? std::string{} : trace_dir + "/" + d.name + (odometry ? "-odom" : "-noodom") + ".trace.csv";
   const auto r = run_excerpt(dir + "/" + d.log, s, seconds, trace);
-  auto relations = eval::slam::read_relations(dir + "/" + d.relations);
-  if (seconds > 0.0 && !r.trajectory.empty()) {
-    const std::int64_t end = r.trajectory.back().stamp_ns + 1'000'000;
-    std::erase_if(relations, [&](const eval::slam::Relation& x) { return x.t1_ns > end || x.t2_ns > end; });
-  }
-  const auto m = eval::slam::relation_metric(r.trajectory, relations);
+  const auto m =
+      eval::slam::relation_metric(r.trajectory, relations_within(dir + "/" + d.relations, r.trajectory, seconds));
   std::ostringstream o;
   o << "t " << m.translation_m.mean << " ts " << m.translation_m.std << " r " << m.rotation_deg.mean << " rs "
     << m.rotation_deg.std << " n " << m.relations << " missing " << m.missing << " dur " << r.data_duration_s

@@ -9,6 +9,6 @@ flydar_add_library(flydar_slam_core
   PRIVATE_DEPS Ceres::ceres PNG::PNG PkgConfig::ZSTD)
 
 flydar_add_gtest(slam-core
-  SOURCES src/grid_test.cpp src/deskew_test.cpp src/matcher_test.cpp src/pose_graph_optimizer_test.cpp src/slam_test.cpp
+  SOURCES src/grid_test.cpp src/deskew_test.cpp src/matcher_test.cpp src/pose_graph_optimizer_test.cpp src/pose_graph_test.cpp src/slam_test.cpp
     src/compact_grid_test.cpp
   DEPS flydar_slam_core)

@@ -241,7 +241,6 @@ int PoseGraph::add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optio
   if (closed) last_closure_node_ = index;
   if (config_.loop_wide_window_m > 0.0 && index % config_.loop_wide_every_n_nodes == 0 &&
       index - last_closure_node_ >= config_.loop_wide_open_nodes) {
-    // An optimisation since the candidates were found moves the estimates they were relative to.
     if (wide_search(index)) {
       closed = true;
       last_closure_node_ = index;
