@@ -207,6 +207,12 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   bool vindicated = false;
   if (const Submap* target = submaps_.target()) {
     const PointCloud points = match_points(*scan);
+    const PointCloud normals =
+        config_.refine_surface_normals
+            ? surface_normals(points, scan->returns, config_.normal_neighbours, static_cast<float>(config_.normal_radius_m),
+                              static_cast<float>(config_.normal_max_flatness))
+            : PointCloud{};
+    const PointCloud* normals_or_none = config_.refine_surface_normals ? &normals : nullptr;
     const FastMatchOptions& co = predicted.search;
     const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
     // Correlative search around `centre`, then the refinement (prior: the centre's translation,
@@ -228,8 +234,9 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
       ro.rotation_weight = predicted.refine_rotation_weight;
       ro.max_iterations = config_.refine_max_iterations;
       ro.unknown_probability = static_cast<float>(config_.local_unknown_probability);
+      ro.free_direction_floor = config_.refine_free_direction_floor;
       const Rigid2 prior{centre.x, centre.y, start.theta};
-      m.refined = refine_match(target->grid, prior, start, points, ro);
+      m.refined = refine_match(target->grid, prior, start, points, ro, normals_or_none);
       for (int i = 0; timed && have_pose_ && dt > 0.0 && dt <= config_.velocity_max_gap_s && i < config_.deskew_refinements;
            ++i) {
         m.deskewed = deskew(data, twist_between(last_pose_, m.refined.pose, dt));

@@ -195,5 +195,94 @@ TEST(FastMatcher, PriorOnTheOffsetMatchesTheExhaustiveSearch) {
   EXPECT_NEAR(exhaustive.pose.theta, m.pose.theta, 1e-6);
 }
 
+// A corridor along x between walls at y = -1 and y = 1, in a grid where the walls left of x = 10
+// were seen ten times and those right of it twice: the probability along the walls changes with
+// how often each cell was seen, as it does ahead of a robot driving along a corridor. With
+// `end_x` > 0 the corridor is closed by a wall there.
+ProbabilityGrid corridor_grid(double end_x) {
+  ProbabilityGrid grid(0.05, {10.0, 0.0});
+  const RangeInserter inserter(0.55f, 0.49f);
+  for (int seen = 0; seen < 10; ++seen) {
+    for (double x0 = 0.0; x0 < 20.0; x0 += 1.0) {
+      if (x0 >= 10.0 && seen >= 2) continue;
+      PointCloud wall;
+      for (double x = x0; x < x0 + 0.999; x += 0.05) {
+        wall.emplace_back(static_cast<float>(x + 0.0123), 1.0217f);
+        wall.emplace_back(static_cast<float>(x + 0.0123), -0.9783f);
+      }
+      inserter.insert(Eigen::Vector2f(static_cast<float>(x0 + 0.5), 0.0f), wall, {}, grid);
+    }
+  }
+  if (end_x > 0.0) {
+    PointCloud end;
+    for (double y = -0.95; y < 0.95; y += 0.05) end.emplace_back(static_cast<float>(end_x), static_cast<float>(y));
+    for (int k = 0; k < 5; ++k) inserter.insert(Eigen::Vector2f(15.0f, 0.0f), end, {}, grid);
+  }
+  return grid;
+}
+
+// Scan points (sensor at the origin): both walls from x = -5 to 5, one every 10 cm; with
+// `end_x` > 0 also the end wall there.
+PointCloud corridor_scan(double end_x) {
+  PointCloud points;
+  for (double x = -5.0; x <= 5.0; x += 0.1) {
+    points.emplace_back(static_cast<float>(x + 0.0123), 1.0217f);
+    points.emplace_back(static_cast<float>(x + 0.0123), -0.9783f);
+  }
+  if (end_x > 0.0)
+    for (double y = -0.9; y < 0.9; y += 0.3) points.emplace_back(static_cast<float>(end_x), static_cast<float>(y));
+  return points;
+}
+
+TEST(SurfaceNormals, AcrossAWallAndNoneAtACornerOrAlone) {
+  PointCloud points;
+  for (int i = 0; i < 20; ++i) points.emplace_back(0.1f * static_cast<float>(i), 0.5f + 0.05f * static_cast<float>(i));
+  for (int i = 0; i < 10; ++i) {  // a corner: two walls at right angles, 5 cm steps
+    points.emplace_back(5.0f + 0.05f * static_cast<float>(i), 5.0f);
+    points.emplace_back(5.0f, 5.0f + 0.05f * static_cast<float>(i + 1));
+  }
+  points.emplace_back(-8.0f, -8.0f);  // alone
+  const PointCloud at{points[10], {5.0f, 5.0f}, {-8.0f, -8.0f}};
+  const PointCloud normals = surface_normals(at, points, 7, 1.0f, 0.05f);
+  ASSERT_EQ(normals.size(), 3u);
+  const Eigen::Vector2f along = (points[19] - points[0]).normalized();
+  EXPECT_NEAR(normals[0].norm(), 1.0f, 1e-5f);
+  EXPECT_NEAR(normals[0].dot(along), 0.0f, 1e-4f);
+  EXPECT_EQ(normals[1], Eigen::Vector2f::Zero());
+  EXPECT_EQ(normals[2], Eigen::Vector2f::Zero());
+}
+
+TEST(ScanMatcher, SurfaceNormalsStopTheCorridorPullTowardsTheMostSeenCells) {
+  const ProbabilityGrid grid = corridor_grid(0.0);
+  const Rigid2 truth{10.0, 0.0, 0.0};  // the scan straddles the edge between 10x and 2x seen
+  const PointCloud points = corridor_scan(0.0);
+  const PointCloud normals = surface_normals(points, points, 7, 1.0f, 0.05f);
+  const RefineOptions ro;
+  const MatchResult plain = refine_match(grid, truth, truth, points, ro);
+  const MatchResult across = refine_match(grid, truth, truth, points, ro, &normals);
+  // Without normals the scan slides back, towards the cells seen ten times; with them it stays.
+  EXPECT_LT(plain.pose.x, truth.x - 0.008);  // 1.3 cm here
+  EXPECT_NEAR(across.pose.x, truth.x, 0.002);
+  EXPECT_NEAR(across.pose.y, truth.y, 0.005);
+  EXPECT_NEAR(across.pose.theta, truth.theta, 0.002);
+}
+
+TEST(ScanMatcher, FreeDirectionFloorHoldsTheCorridorNearThePrior) {
+  // The grid's end wall is 0.15 m beyond where the scan sees it: only those few points say
+  // anything along the corridor, and they pull the match forward.
+  const ProbabilityGrid grid = corridor_grid(15.15);
+  const Rigid2 truth{10.0, 0.0, 0.0};
+  const PointCloud points = corridor_scan(5.0);
+  const PointCloud normals = surface_normals(points, points, 7, 1.0f, 0.05f);
+  RefineOptions ro;
+  const Rigid2 start{10.1, 0.0, 0.0};
+  const MatchResult free = refine_match(grid, truth, start, points, ro, &normals);
+  ro.free_direction_floor = 0.1;
+  const MatchResult floored = refine_match(grid, truth, start, points, ro, &normals);
+  EXPECT_GT(free.pose.x - truth.x, 0.08);
+  EXPECT_LT(floored.pose.x - truth.x, free.pose.x - truth.x - 0.02);  // here 0.059 m against 0.092 m
+  EXPECT_NEAR(floored.pose.y, truth.y, 0.005);
+}
+
 }  // namespace
 }  // namespace flydar::slam

@@ -1,6 +1,8 @@
 #include "flydar/slam/point_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <cstdint>
 #include <unordered_set>
 
@@ -55,6 +57,52 @@ PointCloud adaptive_voxel_filter(const PointCloud& points, int min_points, float
     }
   }
   return result;
+}
+
+PointCloud surface_normals(const PointCloud& at, const PointCloud& around, int k, float radius_m, float max_flatness) {
+  PointCloud normals(at.size(), Eigen::Vector2f::Zero());
+  const float r2 = radius_m * radius_m;
+  const auto wanted = static_cast<std::size_t>(std::max(k, 3));
+  std::vector<std::pair<float, std::size_t>> near;
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    near.clear();
+    for (std::size_t j = 0; j < around.size(); ++j) {
+      const float d2 = (around[j] - at[i]).squaredNorm();
+      if (d2 <= r2) near.emplace_back(d2, j);
+    }
+    if (near.size() < 3) continue;
+    if (near.size() > wanted) {
+      std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(wanted), near.end());
+      near.resize(wanted);
+    }
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& [d2, j] : near) mean += around[j].cast<double>();
+    mean /= static_cast<double>(near.size());
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (const auto& [d2, j] : near) {
+      const Eigen::Vector2d d = around[j].cast<double>() - mean;
+      cov += d * d.transpose();
+    }
+    // Closed-form eigen decomposition of the symmetric 2x2 covariance.
+    const double a = cov(0, 0), b = cov(0, 1), c = cov(1, 1);
+    const double half_trace = 0.5 * (a + c), root = std::hypot(0.5 * (a - c), b);
+    const double larger = half_trace + root, smaller = half_trace - root;
+    if (larger <= 0.0 || smaller > static_cast<double>(max_flatness) * larger) continue;
+    // Eigenvector of the smaller eigenvalue: perpendicular to the principal direction.
+    const double angle = 0.5 * std::atan2(2.0 * b, a - c);  // principal direction
+    // Near the end of a line the motion along it is seen: such a point keeps its full gradient. A
+    // point is inside its line when neighbours reach at least a third as far on either side.
+    const Eigen::Vector2d tangent(std::cos(angle), std::sin(angle));
+    double ahead = 0.0, behind = 0.0;
+    for (const auto& [d2, j] : near) {
+      const double t = tangent.dot((around[j] - at[i]).cast<double>());
+      ahead = std::max(ahead, t);
+      behind = std::max(behind, -t);
+    }
+    if (std::min(ahead, behind) < std::max(ahead, behind) / 3.0) continue;
+    normals[i] = Eigen::Vector2f(static_cast<float>(-std::sin(angle)), static_cast<float>(std::cos(angle)));
+  }
+  return normals;
 }
 
 }  // namespace flydar::slam

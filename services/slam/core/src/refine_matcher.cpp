@@ -1,8 +1,11 @@
 #include "flydar/slam/refine_matcher.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace flydar::slam {
 namespace {
@@ -55,13 +58,29 @@ float interpolate_probability(const ProbabilityGrid& grid, double x, double y, d
 }
 
 MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const Rigid2& start,
-                         const PointCloud& points, const RefineOptions& options) {
+                         const PointCloud& points, const RefineOptions& options, const PointCloud* normals) {
   MatchResult result;
   result.pose = start;
   if (points.empty()) return result;
+  if (normals && normals->size() != points.size()) normals = nullptr;
+  // Per point with a normal: its position at `start` and its normal there (grid frame).
+  std::vector<Eigen::Vector2d> anchor, normal;
+  if (normals) {
+    anchor.resize(points.size());
+    normal.resize(points.size());
+    const double c0 = std::cos(start.theta), s0 = std::sin(start.theta);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector2d n = (*normals)[i].cast<double>();
+      anchor[i] = start * points[i].cast<double>();
+      normal[i] = Eigen::Vector2d(c0 * n.x() - s0 * n.y(), s0 * n.x() + c0 * n.y());
+    }
+  }
   const double s = options.occupied_weight / std::sqrt(static_cast<double>(points.size()));
   const double wt = options.translation_weight, wr = options.rotation_weight;
 
+  // The prior along a nearly free direction of translation (set below from the start's information).
+  double free_weight = 0.0;
+  Eigen::Vector2d free_direction = Eigen::Vector2d::Zero();
   auto evaluate = [&](const Rigid2& pose, Eigen::Matrix3d* H, Eigen::Vector3d* g) {
     const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
     double cost = 0.0;
@@ -69,14 +88,26 @@ MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const
       H->setZero();
       g->setZero();
     }
-    for (const auto& p : points) {
-      const double px = p.x(), py = p.y();
-      const double wx = c * px - sn * py + pose.x, wy = sn * px + c * py + pose.y;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double px = points[i].x(), py = points[i].y();
+      double wx = c * px - sn * py + pose.x, wy = sn * px + c * py + pose.y;
+      const bool projected = normals && normal[i].x() * normal[i].x() + normal[i].y() * normal[i].y() > 0.5;
+      if (projected) {
+        // Only the motion along the normal: anchor + n n^T (w - anchor).
+        const double along = normal[i].x() * (wx - anchor[i].x()) + normal[i].y() * (wy - anchor[i].y());
+        wx = anchor[i].x() + along * normal[i].x();
+        wy = anchor[i].y() + along * normal[i].y();
+      }
       double gx = 0.0, gy = 0.0;
       const double prob =
           interpolate_probability(grid, wx, wy, H ? &gx : nullptr, H ? &gy : nullptr, options.unknown_probability);
       const double r = s * (1.0 - prob);
       cost += r * r;
+      if (H && projected) {
+        const double gn = gx * normal[i].x() + gy * normal[i].y();
+        gx = gn * normal[i].x();
+        gy = gn * normal[i].y();
+      }
       if (H) {
         // d(wx, wy)/dtheta = (-sn px - c py, c px - sn py)
         const Eigen::Vector3d J(-s * gx, -s * gy, -s * (gx * (-sn * px - c * py) + gy * (c * px - sn * py)));
@@ -87,7 +118,12 @@ MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const
     const Eigen::Vector3d prior_r(wt * (pose.x - prior.x), wt * (pose.y - prior.y),
                                   wr * normalize_angle(pose.theta - prior.theta));
     cost += prior_r.squaredNorm();
+    const double free_r = free_weight * free_direction.dot(Eigen::Vector2d(pose.x - prior.x, pose.y - prior.y));
+    cost += free_r * free_r;
     if (H) {
+      const Eigen::Vector2d jf = free_weight * free_direction;
+      H->topLeftCorner<2, 2>() += jf * jf.transpose();
+      g->head<2>() += jf * free_r;
       (*H)(0, 0) += wt * wt;
       (*H)(1, 1) += wt * wt;
       (*H)(2, 2) += wr * wr;
@@ -102,6 +138,19 @@ MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const
   Eigen::Vector3d g;
   double lambda = 1e-3;
   double cost = evaluate(result.pose, &H, &g);
+  if (options.free_direction_floor > 0.0) {
+    // The points' information on the translation: where one direction has less than `floor` of
+    // the other's, the prior makes up the difference along it.
+    const Eigen::Matrix2d info = H.topLeftCorner<2, 2>() - wt * wt * Eigen::Matrix2d::Identity();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(info);
+    const double smaller = std::max(eig.eigenvalues()(0), 0.0), larger = eig.eigenvalues()(1);
+    const double wanted = options.free_direction_floor * larger;
+    if (larger > 0.0 && smaller < wanted) {
+      free_weight = std::sqrt(wanted - smaller);
+      free_direction = eig.eigenvectors().col(0);
+      cost = evaluate(result.pose, &H, &g);
+    }
+  }
   for (int it = 0; it < options.max_iterations; ++it) {
     Eigen::Matrix3d A = H;
     A.diagonal() *= (1.0 + lambda);

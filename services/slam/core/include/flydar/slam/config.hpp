@@ -84,6 +84,16 @@ struct SlamConfig {
   double refine_translation_weight = 1.0;   // pull towards the predicted translation
   double refine_rotation_weight = 1.0;      // pull towards the correlative angle
   int refine_max_iterations = 20;
+  // On: local matching scores each point that lies inside a line of its scan (a wall, not near its
+  // end) only by its motion across that line (refine_matcher.hpp): normals from the
+  // `normal_neighbours` nearest returns within `normal_radius_m`, a line where the spread across is
+  // at most `normal_max_flatness` of the spread along (covariance eigenvalues). Off by default: it
+  // helps four of the five benchmark logs but breaks the Freiburg hospital (SLAM README, round 10).
+  bool refine_surface_normals = false;
+  int normal_neighbours = 7;
+  double normal_radius_m = 1.0;
+  double normal_max_flatness = 0.05;
+  double refine_free_direction_floor = 0.0;  // RefineOptions::free_direction_floor of local matching
   // With odometry the prediction is the odometry delta (same window and priors as without). Odometry
   // that disagrees with the constant-velocity extrapolation by more than this (a jump of the
   // odometry, MIT CSAIL: 0.85 m in one 0.2 s step) is not trusted for this scan: the search is

@@ -15,4 +15,11 @@ PointCloud voxel_filter(const PointCloud& points, float voxel_m);
 std::vector<std::size_t> voxel_filter_indices(const PointCloud& points, float voxel_m);
 PointCloud adaptive_voxel_filter(const PointCloud& points, int min_points, float max_voxel_m);
 
+// The unit surface normal at each point of `at`, from the `k` nearest points of `around` within
+// `radius_m` (principal components): zero where fewer than 3 are found or where they do not lie
+// along a line (smaller over larger covariance eigenvalue above `max_flatness`), and zero near a
+// line's end (neighbours reach less than a third as far on one side as on the other), where the
+// motion along the line is seen. The sign is arbitrary.
+PointCloud surface_normals(const PointCloud& at, const PointCloud& around, int k, float radius_m, float max_flatness);
+
 }  // namespace flydar::slam

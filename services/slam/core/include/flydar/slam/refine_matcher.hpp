@@ -16,6 +16,9 @@ struct RefineOptions {
   double rotation_weight = 1.0;      // pull towards the prior angle, 1/rad
   int max_iterations = 20;
   float unknown_probability = kMinProbability;  // what never-observed cells count as
+  // > 0: along a direction of translation where the points carry less than this fraction of the
+  // best direction's information (at the start), the prior adds the difference (a corridor).
+  double free_direction_floor = 0.0;
 };
 
 // Probability at a point (m, grid frame), bicubically interpolated, and its gradient (1/m).
@@ -25,7 +28,12 @@ float interpolate_probability(const ProbabilityGrid& grid, double x, double y, d
 
 // Refines `start` (T_grid_sensor); the prior is `prior`. result.score is the mean interpolated
 // probability at the final pose.
+// With `normals` (one per point, sensor frame; zero: none), a point with a normal is scored where
+// the pose moves it along its normal only: its motion along its own surface, from where `start` put
+// it, is left out. Along a wall the grid's probability changes with how often each cell was seen,
+// not with where the wall is, and that gradient pulls a scan towards the most-seen cells (back
+// along a corridor, onto its own recent insertions). Across the wall the gradient is geometry.
 MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const Rigid2& start,
-                         const PointCloud& points, const RefineOptions& options);
+                         const PointCloud& points, const RefineOptions& options, const PointCloud* normals = nullptr);
 
 }  // namespace flydar::slam
