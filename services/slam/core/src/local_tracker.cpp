@@ -202,17 +202,26 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   if (twist) deskewed = deskew(data, *twist);
   const RangeData* scan = twist ? &deskewed : &data;
   const auto match_points = [&](const RangeData& d) {
+    if (config_.match_max_incidence_rad > 0.0) {
+      const PointCloud kept = drop_grazing(d.returns, static_cast<float>(config_.match_max_incidence_rad),
+                                           static_cast<float>(config_.surface_fill_tolerance_m));
+      if (static_cast<int>(kept.size()) >= config_.scan_points_min)
+        return adaptive_voxel_filter(kept, config_.match_points_min, static_cast<float>(config_.match_voxel_max_m));
+    }
     return adaptive_voxel_filter(d.returns, config_.match_points_min, static_cast<float>(config_.match_voxel_max_m));
   };
   bool vindicated = false;
   if (const Submap* target = submaps_.target()) {
     const PointCloud points = match_points(*scan);
+    // Proven odometry already holds the translation along walls; there the normals would only
+    // take rotation information away.
+    const bool use_normals = config_.refine_surface_normals && !predicted.odometry_proven;
     const PointCloud normals =
-        config_.refine_surface_normals
+        use_normals
             ? surface_normals(points, scan->returns, config_.normal_neighbours, static_cast<float>(config_.normal_radius_m),
                               static_cast<float>(config_.normal_max_flatness))
             : PointCloud{};
-    const PointCloud* normals_or_none = config_.refine_surface_normals ? &normals : nullptr;
+    const PointCloud* normals_or_none = use_normals ? &normals : nullptr;
     const FastMatchOptions& co = predicted.search;
     const double dt = ns_to_s(stamp_ns - last_stamp_ns_);
     // Correlative search around `centre`, then the refinement (prior: the centre's translation,
@@ -304,8 +313,13 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   node.misses = scan->misses;
   node.loop_points = adaptive_voxel_filter(scan->returns, config_.loop_points_min,
                                            static_cast<float>(config_.loop_voxel_max_m));
+  const PointCloud surface =
+      config_.surface_fill_max_gap_m > 0.0
+          ? fill_surfaces(scan->returns, static_cast<float>(config_.surface_fill_max_gap_m),
+                          static_cast<float>(config_.surface_fill_tolerance_m), static_cast<float>(0.5 * config_.resolution_m))
+          : PointCloud{};
   node.finished = submaps_.insert(pose.translation().cast<float>(), transform(pose, scan->returns),
-                                  transform(pose, scan->misses));
+                                  transform(pose, scan->misses), transform(pose, surface));
   node.submaps = submaps_.last_inserted();
   result.node = std::move(node);
   return result;

@@ -2,6 +2,9 @@
 // and agrees with exhaustive search.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <random>
 
 #include "flydar/slam/correlative_matcher.hpp"
@@ -282,6 +285,111 @@ TEST(ScanMatcher, FreeDirectionFloorHoldsTheCorridorNearThePrior) {
   EXPECT_GT(free.pose.x - truth.x, 0.08);
   EXPECT_LT(floored.pose.x - truth.x, free.pose.x - truth.x - 0.02);  // here 0.059 m against 0.092 m
   EXPECT_NEAR(floored.pose.y, truth.y, 0.005);
+}
+
+TEST(FillSurfaces, FillsBetweenReturnsOnOneLineOnly) {
+  // A wall along y = 1 seen from the origin: the returns spread as the wall turns away.
+  PointCloud wall;
+  for (const double x : {0.5, 1.0, 1.6, 2.4, 3.4, 4.8}) wall.emplace_back(static_cast<float>(x), 1.0f);
+  const PointCloud fill = fill_surfaces(wall, 2.0f, 0.05f, 0.025f);
+  // Only between returns with a neighbour on either side: 1.0-1.6, 1.6-2.4, 2.4-3.4.
+  ASSERT_FALSE(fill.empty());
+  float lo = 1e9f, hi = -1e9f;
+  for (const auto& p : fill) {
+    EXPECT_NEAR(p.y(), 1.0f, 1e-5f);
+    lo = std::min(lo, p.x());
+    hi = std::max(hi, p.x());
+  }
+  EXPECT_NEAR(lo, 1.025f, 1e-4f);
+  EXPECT_GT(hi, 3.35f);
+  EXPECT_LT(hi, 3.4f);
+  EXPECT_NEAR(static_cast<double>(fill.size()), 23.0 + 31.0 + 39.0, 3.0);  // every 2.5 cm
+  // A step back in depth (a doorway, another wall behind) is not a surface.
+  PointCloud step = wall;
+  step[3] = {2.4f, 3.0f};
+  for (const auto& p : fill_surfaces(step, 2.0f, 0.05f, 0.025f)) EXPECT_LT(p.x(), 1.6f);
+  // Nor are returns farther apart than the largest gap.
+  EXPECT_TRUE(fill_surfaces(wall, 0.7f, 0.05f, 0.025f).empty());
+  // Nor returns whose beams had others between them that saw nothing (a doorway out of range): a
+  // wall 2 m ahead seen by beams 1 deg apart, two beams missing between x = 0 and 0.1.
+  PointCloud beams;
+  for (int i = -10; i <= 10; ++i) {
+    if (i == 1 || i == 2) continue;
+    const double a = static_cast<double>(i) * std::numbers::pi / 180.0;
+    beams.emplace_back(static_cast<float>(2.0 * std::tan(a)), 2.0f);
+  }
+  const PointCloud beam_fill = fill_surfaces(beams, 2.0f, 0.05f, 0.01f);
+  EXPECT_FALSE(beam_fill.empty());
+  for (const auto& p : beam_fill) EXPECT_FALSE(p.x() > 0.01f && p.x() < 0.1f) << p.x();
+}
+
+TEST(DropGrazing, LeavesOutAWallSeenAtASlantAndKeepsTheRest) {
+  PointCloud scan;
+  for (int i = 0; i < 10; ++i) {  // a wall 1 m to the left, from 0.5 to 14 m ahead, spaced like beams
+    const double x = 0.5 * std::pow(1.45, i);
+    scan.emplace_back(static_cast<float>(x), 1.0f);
+  }
+  for (int i = 0; i < 20; ++i) scan.emplace_back(15.0f, 1.0f - 0.1f * static_cast<float>(i));  // end wall, faced
+  const PointCloud kept = drop_grazing(scan, 1.31f, 0.05f);  // 75 deg
+  int wall_kept = 0, end_kept = 0;
+  for (const auto& p : kept) (p.x() < 14.9f ? wall_kept : end_kept)++;
+  // The wall is seen at more than 75 deg beyond 1 / tan(15 deg) = 3.7 m: the returns from 4.7 m
+  // on go, and so does the one at 3.2 m, which ends a slanted line with the two after it.
+  EXPECT_EQ(wall_kept, 6);
+  EXPECT_EQ(end_kept, 19);  // the end wall's first return continues the wall's line: a corner spot
+}
+
+TEST(RangeInserter, SurfacePointsAreHitsThatTheRaysDoNotClear) {
+  ProbabilityGrid grid(0.05, {2.0, 0.0});
+  const RangeInserter inserter(0.55f, 0.49f);
+  const PointCloud returns{{1.0f, 1.0f}, {3.0f, 1.0f}};
+  const PointCloud surface{{2.0f, 1.0f}};
+  inserter.insert({0.0f, 0.0f}, returns, {}, grid, surface);
+  const Eigen::Array2i c = grid.cell_of(surface[0]);
+  EXPECT_GT(grid.probability(c.x(), c.y()), 0.5f);
+  const Eigen::Array2i free = grid.cell_of(Eigen::Vector2f(1.5f, 0.5f));
+  EXPECT_LT(grid.probability(free.x(), free.y()), 0.5f);
+}
+
+TEST(ScanMatcher, ACorridorMapOfFilledWallsScoresTheMovedPoseAboveTheRestingOne) {
+  // A corridor mapped from where the sensor stood (beams 1 deg apart): its walls are hit in spots,
+  // and a scan matches its own spot pattern best where it laid it, so a moving sensor seems to stand
+  // still. Filled walls and no grazing returns score the pose it moved to (0.12 m on) higher.
+  std::vector<test::Segment> world;
+  world.push_back({{-2.0, -1.0}, {20.0, -1.0}});
+  world.push_back({{-2.0, 1.0}, {20.0, 1.0}});
+  world.push_back({{20.0, -1.0}, {20.0, 1.0}});
+  for (auto& seg : world) {
+    seg.a += Eigen::Vector2d(0.0123, 0.0217);
+    seg.b += Eigen::Vector2d(0.0123, 0.0217);
+  }
+  test::ScanOptions o;
+  o.beams = 180;
+  o.fov_rad = std::numbers::pi;
+  o.range_max_m = 50.0f;
+  std::mt19937 rng(7);
+  const PointCloud rest = test::points_of(test::make_scan(world, {0.0, 0.0, 0.0}, 0, o, rng));
+  const PointCloud moved = test::points_of(test::make_scan(world, {0.12, 0.0, 0.0}, 0, o, rng));
+  const RangeInserter inserter(0.55f, 0.49f);
+  ProbabilityGrid spots(0.05, {0.0, 0.0}), walls(0.05, {0.0, 0.0});
+  for (int k = 0; k < 10; ++k) {
+    inserter.insert({0.0f, 0.0f}, rest, {}, spots);
+    inserter.insert({0.0f, 0.0f}, rest, {}, walls, fill_surfaces(rest, 2.0f, 0.05f, 0.025f));
+  }
+  const auto mean_at = [](const ProbabilityGrid& grid, const PointCloud& points, double x) {
+    double sum = 0.0;
+    for (const auto& p : points)
+      sum += static_cast<double>(interpolate_probability(grid, static_cast<double>(p.x()) + x, static_cast<double>(p.y())));
+    return sum / static_cast<double>(points.size());
+  };
+  // The scan from 0.12 m on, placed where the sensor stood (it has not moved) and where it is: the
+  // spots favour standing by 0.18; filled walls without the grazing returns by 0.0001 (what is
+  // left: the end wall's few returns gain what the returns beside the sensor lose).
+  const double spot_pull = mean_at(spots, moved, 0.0) - mean_at(spots, moved, 0.12);
+  const PointCloud kept = drop_grazing(moved, 1.31f, 0.05f);
+  const double wall_pull = mean_at(walls, kept, 0.0) - mean_at(walls, kept, 0.12);
+  EXPECT_GT(spot_pull, 0.1);
+  EXPECT_LT(wall_pull, 0.1 * spot_pull);
 }
 
 }  // namespace

@@ -59,6 +59,60 @@ PointCloud adaptive_voxel_filter(const PointCloud& points, int min_points, float
   return result;
 }
 
+PointCloud fill_surfaces(const PointCloud& ordered, float max_gap_m, float tolerance_m, float step_m) {
+  PointCloud out;
+  if (ordered.size() < 4 || step_m <= 0.0f) return out;
+  // Beams between two returns that saw nothing (a doorway out of range) leave them consecutive:
+  // only returns of neighbouring beams are joined, at most 1.5 times the median angle apart.
+  const auto angle_between = [](const Eigen::Vector2f& u, const Eigen::Vector2f& v) {
+    return std::abs(std::atan2(u.x() * v.y() - u.y() * v.x(), u.dot(v)));
+  };
+  std::vector<float> angles;
+  angles.reserve(ordered.size() - 1);
+  for (std::size_t i = 0; i + 1 < ordered.size(); ++i) angles.push_back(angle_between(ordered[i], ordered[i + 1]));
+  std::vector<float> sorted = angles;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  const float max_angle = 1.5f * sorted[sorted.size() / 2];
+  for (std::size_t i = 1; i + 2 < ordered.size(); ++i) {
+    const Eigen::Vector2f &prev = ordered[i - 1], &a = ordered[i], &b = ordered[i + 1], &next = ordered[i + 2];
+    if (angles[i] > max_angle) continue;
+    const float gap = (b - a).norm();
+    if (gap <= step_m || gap > max_gap_m || (a - prev).norm() > max_gap_m || (next - b).norm() > max_gap_m) continue;
+    const Eigen::Vector2f u = (b - a) / gap;
+    const Eigen::Vector2f n(-u.y(), u.x());
+    if (std::abs(n.dot(prev - a)) > tolerance_m || std::abs(n.dot(next - a)) > tolerance_m) continue;
+    if (u.dot(prev - a) >= 0.0f || u.dot(next - b) <= 0.0f) continue;
+    for (float t = step_m; t < gap; t += step_m) out.push_back(a + t * u);
+  }
+  return out;
+}
+
+PointCloud drop_grazing(const PointCloud& ordered, float max_incidence_rad, float tolerance_m) {
+  PointCloud out;
+  out.reserve(ordered.size());
+  const float min_cos = std::cos(max_incidence_rad);
+  // Returns a, b, c (in beam order) on one line, seen at a slant from the sensor at `p` (one of them).
+  const auto slanted = [&](const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& c,
+                           const Eigen::Vector2f& p) {
+    const Eigen::Vector2f chord = c - a;
+    const float length = chord.norm(), range = p.norm();
+    if (length <= 0.0f || range <= 0.0f) return false;
+    const Eigen::Vector2f n(-chord.y() / length, chord.x() / length);
+    return std::abs(n.dot(b - a)) <= tolerance_m && (a - b).dot(c - b) < 0.0f && std::abs(n.dot(p)) < min_cos * range;
+  };
+  const std::size_t n = ordered.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2f& p = ordered[i];
+    // On a slanted line with its neighbours on both sides, or with the two before or after it (the
+    // end of a wall at a corner is a spot like the rest).
+    const bool grazing = (i >= 1 && i + 1 < n && slanted(ordered[i - 1], p, ordered[i + 1], p)) ||
+                         (i >= 2 && slanted(ordered[i - 2], ordered[i - 1], p, p)) ||
+                         (i + 2 < n && slanted(p, ordered[i + 1], ordered[i + 2], p));
+    if (!grazing) out.push_back(p);
+  }
+  return out;
+}
+
 PointCloud surface_normals(const PointCloud& at, const PointCloud& around, int k, float radius_m, float max_flatness) {
   PointCloud normals(at.size(), Eigen::Vector2f::Zero());
   const float r2 = radius_m * radius_m;

@@ -42,9 +42,10 @@ RangeInserter::RangeInserter(float hit_probability, float miss_probability)
     : hit_table_(odds_update_table(hit_probability)), miss_table_(odds_update_table(miss_probability)) {}
 
 void RangeInserter::insert(const Eigen::Vector2f& origin, const PointCloud& returns, const PointCloud& misses,
-                           ProbabilityGrid& grid) const {
+                           ProbabilityGrid& grid, const PointCloud& surface) const {
   grid.grow_to_include(origin);
   for (const auto& p : returns) grid.grow_to_include(p);
+  for (const auto& p : surface) grid.grow_to_include(p);
   for (const auto& p : misses) grid.grow_to_include(p);
 
   std::vector<std::size_t> touched;
@@ -57,6 +58,10 @@ void RangeInserter::insert(const Eigen::Vector2f& origin, const PointCloud& retu
     grid.note_known(ix, iy);
   };
   for (const auto& p : returns) {
+    const Eigen::Array2i c = grid.cell_of(p);
+    apply(c.x(), c.y(), hit_table_);
+  }
+  for (const auto& p : surface) {
     const Eigen::Array2i c = grid.cell_of(p);
     apply(c.x(), c.y(), hit_table_);
   }

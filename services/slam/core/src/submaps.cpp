@@ -16,13 +16,13 @@ ActiveSubmaps::ActiveSubmaps(double resolution_m, int scans_per_submap, float hi
       inserter_(hit_probability, miss_probability) {}
 
 std::shared_ptr<Submap> ActiveSubmaps::insert(const Eigen::Vector2f& origin, const PointCloud& returns,
-                                              const PointCloud& misses) {
+                                              const PointCloud& misses, const PointCloud& surface) {
   if (active_.empty() || active_.back()->num_scans >= scans_per_submap_) {
     active_.push_back(std::make_shared<Submap>(resolution_, origin.cast<double>()));
   }
   last_inserted_ = active_;
   for (auto& submap : active_) {
-    inserter_.insert(origin, returns, misses, submap->grid);
+    inserter_.insert(origin, returns, misses, submap->grid, surface);
     ++submap->num_scans;
   }
   std::shared_ptr<Submap> finished;

@@ -13,6 +13,14 @@ struct SlamConfig {
   double hit_range_min_m = 0.1;       // returns nearer than this are dropped (self hits)
   double free_ray_length_m = 0.0;     // no-return beams mark free space up to this length (0: off)
   double voxel_m = 0.025;             // voxel filter of the inserted points
+  // > 0: the submaps also get hits between consecutive returns on one straight surface at most
+  // this far apart (fill_surfaces), so that a wall seen at a slant is held as a wall, not as the
+  // spots the beams laid (0: off).
+  double surface_fill_max_gap_m = 0.0;
+  double surface_fill_tolerance_m = 0.05;
+  // > 0: local matching leaves out returns that see a straight surface at a steeper angle than
+  // this (drop_grazing; 0: off).
+  double match_max_incidence_rad = 0.0;
   int match_points_min = 200;         // adaptive voxel filter of the points used for local matching
   double match_voxel_max_m = 0.5;
   int loop_points_min = 100;          // adaptive voxel filter of the points used for loop closure
@@ -87,8 +95,9 @@ struct SlamConfig {
   // On: local matching scores each point that lies inside a line of its scan (a wall, not near its
   // end) only by its motion across that line (refine_matcher.hpp): normals from the
   // `normal_neighbours` nearest returns within `normal_radius_m`, a line where the spread across is
-  // at most `normal_max_flatness` of the spread along (covariance eigenvalues). Off by default: it
-  // helps four of the five benchmark logs but breaks the Freiburg hospital (SLAM README, round 10).
+  // at most `normal_max_flatness` of the spread along (covariance eigenvalues); not while the
+  // odometry is proven. Off by default: it helps four of the five benchmark logs but breaks the
+  // Freiburg hospital (SLAM README, round 10).
   bool refine_surface_normals = false;
   int normal_neighbours = 7;
   double normal_radius_m = 1.0;

@@ -20,6 +20,19 @@ PointCloud adaptive_voxel_filter(const PointCloud& points, int min_points, float
 // along a line (smaller over larger covariance eigenvalue above `max_flatness`), and zero near a
 // line's end (neighbours reach less than a third as far on one side as on the other), where the
 // motion along the line is seen. The sign is arbitrary.
+// Points every `step_m` on the segment between consecutive returns of a scan (in beam order) that
+// lie on one straight surface: at most `max_gap_m` apart, and the returns before and after them
+// continue the line (within `tolerance_m` of it, outwards), and seen by neighbouring beams (at most
+// 1.5 times the median angle between consecutive returns apart). A wall seen at a slant is hit in spots
+// spaced like the beams; these points hold the wall between them. Only the points in between.
+PointCloud fill_surfaces(const PointCloud& ordered, float max_gap_m, float tolerance_m, float step_m);
+
+// The returns of a scan (in beam order) without those that see a straight surface at a grazing
+// angle: a return on one line (within `tolerance_m`) with its neighbours on both sides, or with the
+// two before or after it, where that line is seen at more than `max_incidence_rad` from its
+// normal. Such a wall is hit in spots the beams' pattern places.
+PointCloud drop_grazing(const PointCloud& ordered, float max_incidence_rad, float tolerance_m);
+
 PointCloud surface_normals(const PointCloud& at, const PointCloud& around, int k, float radius_m, float max_flatness);
 
 }  // namespace flydar::slam

@@ -15,9 +15,10 @@ namespace flydar::slam {
 class RangeInserter {
  public:
   RangeInserter(float hit_probability, float miss_probability);
-  // `origin` and the points are in the grid's frame (m).
+  // `origin` and the points are in the grid's frame (m). `surface`: points on the surface between
+  // returns (fill_surfaces), updated as hits but casting no ray.
   void insert(const Eigen::Vector2f& origin, const PointCloud& returns, const PointCloud& misses,
-              ProbabilityGrid& grid) const;
+              ProbabilityGrid& grid, const PointCloud& surface = {}) const;
 
  private:
   std::vector<std::uint16_t> hit_table_;

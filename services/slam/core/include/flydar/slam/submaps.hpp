@@ -36,8 +36,10 @@ struct Submap {
 class ActiveSubmaps {
  public:
   ActiveSubmaps(double resolution_m, int scans_per_submap, float hit_probability, float miss_probability);
-  // Inserts a scan (points in the local frame). Returns a submap finished by this insertion, if any.
-  std::shared_ptr<Submap> insert(const Eigen::Vector2f& origin, const PointCloud& returns, const PointCloud& misses);
+  // Inserts a scan (points in the local frame; `surface`: hits between returns, RangeInserter).
+  // Returns a submap finished by this insertion, if any.
+  std::shared_ptr<Submap> insert(const Eigen::Vector2f& origin, const PointCloud& returns, const PointCloud& misses,
+                                 const PointCloud& surface = {});
   // The matching target (nullptr before the first insertion).
   const Submap* target() const { return active_.empty() ? nullptr : active_.front().get(); }
   const std::vector<std::shared_ptr<Submap>>& active() const { return active_; }
