@@ -90,6 +90,7 @@ void load_slam_config(ConfigMap& m, SlamConfig& c) {
       .get("intra_rotation_weight", c.intra_rotation_weight, 0.0, 1e12)
       .get("local_translation_weight", c.local_translation_weight, 0.0, 1e12)
       .get("local_rotation_weight", c.local_rotation_weight, 0.0, 1e12)
+      .get("intra_huber_scale", c.intra_huber_scale, 0.0, 1e12)
       .get("odometry_translation_weight", c.odometry_translation_weight, 0.0, 1e12)
       .get("odometry_rotation_weight", c.odometry_rotation_weight, 0.0, 1e12)
       .get("map_max_cells", c.map_max_cells, 1e4, 1e10)

@@ -219,6 +219,7 @@ int PoseGraph::add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optio
     c.T_a_b = submap->local_pose().inverse() * nodes_[index].local_pose;
     c.translation_weight = config_.intra_translation_weight;
     c.rotation_weight = config_.intra_rotation_weight;
+    c.huber_scale = config_.intra_huber_scale;
     constraints_.push_back(c);
   }
 

@@ -1,5 +1,7 @@
 #include "flydar/slam/pose_graph_optimizer.hpp"
 
+#include "flydar/slam/config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -57,6 +59,57 @@ TEST(PoseGraphOptimizer, ExactConstraintsGiveTheExactPoses) {
     EXPECT_NEAR(nodes[i].y, truth[i].y, 1e-6);
     EXPECT_NEAR(nodes[i].theta, truth[i].theta, 1e-6);
   }
+}
+
+// A corridor of 40 nodes 0.2 m apart, chained by exact local matches, every node closed against the
+// first submap with 2 cm of noise, and four neighbouring nodes closed 0.25 m off to the side (a
+// wrong closure that scored well). With the shipped weights and Huber scale the wrong closures
+// move the chain less than with the scale used before round 11 (50, quadratic up to 25 cm), and the
+// chain's own relations stay within a few mm: loop closures must not bend the trajectory locally.
+double worst_bend(double loop_huber_scale, double* worst_offset) {
+  const SlamConfig config;
+  constexpr int kNodes = 40;
+  std::vector<Rigid2> truth, nodes;
+  for (int i = 0; i < kNodes; ++i) truth.push_back({0.2 * i, 0.0, 0.0});
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  std::vector<RelativeConstraint> c;
+  for (int i = 1; i < kNodes; ++i) {
+    c.push_back({RelativeConstraint::Kind::NodeNode, i - 1, i, truth[static_cast<std::size_t>(i - 1)].inverse() * truth[static_cast<std::size_t>(i)],
+                 config.local_translation_weight, config.local_rotation_weight, 0.0});
+  }
+  for (int i = 0; i < kNodes; ++i) {
+    Rigid2 z = truth[static_cast<std::size_t>(i)];
+    z.x += noise(rng);
+    z.y += noise(rng);
+    if (i >= 20 && i < 24) z.y += 0.25;
+    c.push_back({RelativeConstraint::Kind::SubmapNode, 0, i, z, config.loop_translation_weight,
+                 config.loop_rotation_weight, loop_huber_scale});
+  }
+  nodes = truth;
+  std::vector<Rigid2> submaps = {Rigid2::identity()};
+  optimize_pose_graph(submaps, nodes, c, 100);
+  double bend = 0.0, offset = 0.0;
+  for (int i = 0; i < kNodes; ++i) {
+    offset = std::max(offset, std::abs(nodes[static_cast<std::size_t>(i)].y));
+    if (i == 0) continue;
+    const Rigid2 d = (nodes[static_cast<std::size_t>(i - 1)].inverse() * nodes[static_cast<std::size_t>(i)]) *
+                     (truth[static_cast<std::size_t>(i - 1)].inverse() * truth[static_cast<std::size_t>(i)]).inverse();
+    bend = std::max(bend, d.norm());
+  }
+  *worst_offset = offset;
+  return bend;
+}
+
+TEST(PoseGraphOptimizer, ShippedHuberScaleKeepsAWrongLoopClosureFromBendingTheChain) {
+  double offset_shipped = 0.0, offset_before = 0.0;
+  const double bend_shipped = worst_bend(SlamConfig{}.loop_huber_scale, &offset_shipped);
+  const double bend_before = worst_bend(50.0, &offset_before);
+  std::printf("wrong closure 0.25 m off: chain moved %.4f m (scale %.0f) vs %.4f m (scale 50); worst relation %.4f vs %.4f m\n",
+              offset_shipped, SlamConfig{}.loop_huber_scale, offset_before, bend_shipped, bend_before);
+  EXPECT_LT(offset_shipped, 0.6 * offset_before);
+  EXPECT_LT(bend_shipped, 0.6 * bend_before);
+  EXPECT_LT(offset_shipped, 0.05);  // a fifth of the wrong closure's 0.25 m
 }
 
 }  // namespace

@@ -157,7 +157,11 @@ struct SlamConfig {
   double loop_sampling_ratio = 0.1;   // fraction of (node, submap) pairs searched
   double loop_translation_weight = 200.0;
   double loop_rotation_weight = 800.0;
-  double loop_huber_scale = 50.0;   // Huber loss on loop closures (weighted residual units; 0: none)
+  // Huber loss on loop closures (weighted residual units; 0: none). 10 with the translation weight
+  // 200: quadratic up to 5 cm off, linear beyond, so that the many loop closures a few cm off (and the
+  // rare wrong one) pull with a bounded force and do not bend the trajectory between them (round 11:
+  // Intel with odometry 0.0489 -> 0.0323 m; 50, the scale before, was quadratic up to 25 cm).
+  double loop_huber_scale = 10.0;
   // Finished submaps keep their grids compressed. A loop-closure search decompresses the grid
   // (2 bytes a cell) and builds its branch-and-bound grids (7 levels of one byte a cell); both are
   // kept in a cache of at most this size, the least recently used dropped first. 100 MB holds as
@@ -169,8 +173,15 @@ struct SlamConfig {
   int optimizer_max_iterations = 50;
   double intra_translation_weight = 50.0;   // node in the submaps it was inserted into
   double intra_rotation_weight = 200.0;
-  double local_translation_weight = 333.0;   // consecutive nodes, from local matching
-  double local_rotation_weight = 1000.0;
+  // Huber loss on the node-in-submap constraints (weighted residual units; 0: none). 10 with their
+  // weight 50: quadratic up to 20 cm, so that a scan matched far off in its submap (Intel's
+  // out-of-order scans) can be moved by the loop closures (round 11: Intel 0.0560 -> 0.0506 m
+  // without odometry).
+  double intra_huber_scale = 10.0;
+  // Consecutive nodes, from local matching (round 11: 333 / 1000 before; with the loop closures'
+  // smaller Huber scale, twice as stiff measured better in 7 of the 10 runs, worse in 2).
+  double local_translation_weight = 666.0;
+  double local_rotation_weight = 2000.0;
   double odometry_translation_weight = 50.0;  // consecutive nodes, from odometry (when used)
   double odometry_rotation_weight = 100.0;
 
