@@ -57,6 +57,7 @@ void load_slam_config(ConfigMap& m, SlamConfig& c) {
       .get("surface_fill_tolerance_m", c.surface_fill_tolerance_m, 0.0, 10.0)
       .get("match_max_incidence_rad", c.match_max_incidence_rad, 0.0, 1.5708)
       .get("refine_surface_normals", c.refine_surface_normals)
+      .get("surface_normals_with_odometry", c.surface_normals_with_odometry)
       .get("normal_neighbours", c.normal_neighbours, 3, 100)
       .get("normal_radius_m", c.normal_radius_m, 0.01, 100.0)
       .get("normal_max_flatness", c.normal_max_flatness, 0.0, 1.0)

@@ -213,9 +213,12 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   bool vindicated = false;
   if (const Submap* target = submaps_.target()) {
     const PointCloud points = match_points(*scan);
-    // Proven odometry already holds the translation along walls; there the normals would only
-    // take rotation information away.
-    const bool use_normals = config_.refine_surface_normals && !predicted.odometry_proven;
+    // Scans with odometry leave the normals and the floor out: the odometry predicts the
+    // translation along walls (with `surface_normals_with_odometry` only while it is proven, where
+    // they would only take rotation information away).
+    const bool use_normals =
+        config_.refine_surface_normals &&
+        (config_.surface_normals_with_odometry ? !predicted.odometry_proven : !odometry.has_value());
     const PointCloud normals =
         use_normals
             ? surface_normals(points, scan->returns, config_.normal_neighbours, static_cast<float>(config_.normal_radius_m),
@@ -243,7 +246,7 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
       ro.rotation_weight = predicted.refine_rotation_weight;
       ro.max_iterations = config_.refine_max_iterations;
       ro.unknown_probability = static_cast<float>(config_.local_unknown_probability);
-      ro.free_direction_floor = config_.refine_free_direction_floor;
+      ro.free_direction_floor = use_normals ? config_.refine_free_direction_floor : 0.0;
       const Rigid2 prior{centre.x, centre.y, start.theta};
       m.refined = refine_match(target->grid, prior, start, points, ro, normals_or_none);
       for (int i = 0; timed && have_pose_ && dt > 0.0 && dt <= config_.velocity_max_gap_s && i < config_.deskew_refinements;

@@ -345,6 +345,48 @@ TEST(Slam, ProvesOdometryWhoseRotationAgreesWithTheScans) {
   }
 }
 
+// The room's survey with perfect odometry: the matches across walls (surface normals and the
+// free-direction floor) act only on scans without odometry, so with odometry the trajectory is the
+// one without them, to the bit; with `surface_normals_with_odometry` they act
+// until the odometry is proven (never here: 60 scans, 51 needed), and without odometry always.
+std::vector<TrajectoryPose> room_survey(bool odometry, bool normals, bool with_odometry) {
+  const auto world = test::make_room();
+  const auto path = survey_path(0.1);
+  std::mt19937 rng(5);
+  test::ScanOptions o;
+  o.beams = 400;
+  o.noise_m = 0.01;
+  SlamConfig config;
+  config.use_odometry = odometry;
+  config.refine_surface_normals = normals;
+  config.surface_normals_with_odometry = with_odometry;
+  Slam slam(config);
+  std::int64_t t = 1'000'000'000;
+  for (std::size_t i = 0; i < std::min<std::size_t>(path.size(), 60); ++i, t += 172'000'000) {
+    Scan s = test::make_scan(world, path[i], t, o, rng);
+    if (odometry) s.odometry = path[i];
+    EXPECT_TRUE(slam.add_scan(s).accepted);
+  }
+  return slam.trajectory();
+}
+
+bool same_trajectory(const std::vector<TrajectoryPose>& a, const std::vector<TrajectoryPose>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].pose.x != b[i].pose.x || a[i].pose.y != b[i].pose.y || a[i].pose.theta != b[i].pose.theta) return false;
+  }
+  return true;
+}
+
+TEST(Slam, MatchesAcrossWallsOnlyWithoutOdometry) {
+  const auto plain_odometry = room_survey(true, false, false);
+  EXPECT_TRUE(same_trajectory(room_survey(true, true, false), plain_odometry));
+  EXPECT_FALSE(same_trajectory(room_survey(true, true, true), plain_odometry));
+  EXPECT_FALSE(same_trajectory(room_survey(false, true, false), room_survey(false, false, false)));
+  EXPECT_TRUE(SlamConfig{}.refine_surface_normals);
+  EXPECT_FALSE(SlamConfig{}.surface_normals_with_odometry);
+}
+
 TEST(Slam, TrajectoryHasOnePosePerAcceptedScanWithItsStamp) {
   Slam slam;
   for (int i = 0; i < 5; ++i) slam.add_scan(simple_scan(1'000'000'000 + i * 100'000'000LL));

@@ -95,14 +95,19 @@ struct SlamConfig {
   // On: local matching scores each point that lies inside a line of its scan (a wall, not near its
   // end) only by its motion across that line (refine_matcher.hpp): normals from the
   // `normal_neighbours` nearest returns within `normal_radius_m`, a line where the spread across is
-  // at most `normal_max_flatness` of the spread along (covariance eigenvalues); not while the
-  // odometry is proven. Off by default: it helps four of the five benchmark logs but breaks the
-  // Freiburg hospital (SLAM README, round 10).
-  bool refine_surface_normals = false;
+  // at most `normal_max_flatness` of the spread along (covariance eigenvalues). With it, the
+  // refinement's prior holds the translation along nearly free directions
+  // (`refine_free_direction_floor`, RefineOptions::free_direction_floor).
+  // Both act only on scans without odometry, unless `surface_normals_with_odometry` (then: not
+  // while the odometry is proven). Round 11: on since the graph's Huber losses; without odometry
+  // Intel 0.0506 -> 0.0412 m, MIT CSAIL 0.0333 -> 0.0271; on scans with odometry too (or on those
+  // without trusted odometry) they break the Freiburg hospital's large loop (0.31 -> 2.9 / 4.6 m).
+  bool refine_surface_normals = true;
+  bool surface_normals_with_odometry = false;
   int normal_neighbours = 7;
   double normal_radius_m = 1.0;
   double normal_max_flatness = 0.05;
-  double refine_free_direction_floor = 0.0;  // RefineOptions::free_direction_floor of local matching
+  double refine_free_direction_floor = 0.1;
   // With odometry the prediction is the odometry delta (same window and priors as without). Odometry
   // that disagrees with the constant-velocity extrapolation by more than this (a jump of the
   // odometry, MIT CSAIL: 0.85 m in one 0.2 s step) is not trusted for this scan: the search is
