@@ -15,3 +15,5 @@ flydar_add_gtest(slam-flight SOURCES src/flight_test.cpp
   DEPS flydar_slam_sim flydar_slam_offline flydar_slam_convert flydar_record_core flydar_test_support
   LABELS integration TIMEOUT 120)
 flydar_test_depends(test-slam-flight flydar-slam)
+flydar_add_bench(slam-normals SOURCES src/normals_bench.cpp DEPS flydar_slam_sim flydar_slam_convert flydar_slam_core flydar_common)
+target_include_directories(bench-slam-normals PRIVATE ${PROJECT_SOURCE_DIR})

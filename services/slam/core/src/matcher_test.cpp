@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -253,6 +254,58 @@ TEST(SurfaceNormals, AcrossAWallAndNoneAtACornerOrAlone) {
   EXPECT_NEAR(normals[0].dot(along), 0.0f, 1e-4f);
   EXPECT_EQ(normals[1], Eigen::Vector2f::Zero());
   EXPECT_EQ(normals[2], Eigen::Vector2f::Zero());
+}
+
+// A scan of a room from inside: four walls, a pillar, clutter, and bad returns.
+PointCloud room_scan(std::mt19937& rng, int beams) {
+  std::normal_distribution<float> noise(0.0f, 0.01f);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  PointCloud points;
+  const Eigen::Vector2f origin(1.3f + unit(rng), -0.7f + unit(rng));
+  for (int b = 0; b < beams; ++b) {
+    const float a = 2.0f * std::numbers::pi_v<float> * static_cast<float>(b) / static_cast<float>(beams);
+    const Eigen::Vector2f dir(std::cos(a), std::sin(a));
+    // Walls at x = +-6, y = +-4; a pillar of radius 0.4 at (3, 2).
+    float range = std::min(std::abs((dir.x() > 0 ? 6.0f : -6.0f) - origin.x()) / std::max(std::abs(dir.x()), 1e-6f),
+                           std::abs((dir.y() > 0 ? 4.0f : -4.0f) - origin.y()) / std::max(std::abs(dir.y()), 1e-6f));
+    const Eigen::Vector2f to_pillar = Eigen::Vector2f(3.0f, 2.0f) - origin;
+    const float along = to_pillar.dot(dir), off2 = to_pillar.squaredNorm() - along * along;
+    if (along > 0.0f && off2 < 0.16f) range = std::min(range, along - std::sqrt(0.16f - off2));
+    if (unit(rng) < 0.05f) range *= unit(rng);  // clutter
+    points.push_back(origin + dir * (range + noise(rng)));
+  }
+  points.emplace_back(std::numeric_limits<float>::quiet_NaN(), 1.0f);
+  points.emplace_back(std::numeric_limits<float>::infinity(), 0.0f);
+  points.push_back(points[7]);  // a duplicate: a tie in distance
+  return points;
+}
+
+TEST(SurfaceNormals, TheBucketGridGivesExactlyWhatComparingEveryPairGives) {
+  std::mt19937 rng(7);
+  int with_normal = 0, total = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const PointCloud around = room_scan(rng, 360 + 40 * trial);
+    PointCloud at = adaptive_voxel_filter(around, 150, 0.5f);
+    at.emplace_back(100.0f, -100.0f);  // outside the grid
+    at.emplace_back(-6.5f, 4.2f);      // just outside it
+    for (const float radius : {1.0f, 0.3f, 0.02f, 20.0f}) {
+      const PointCloud grid = surface_normals(at, around, 7, radius, 0.05f);
+      const PointCloud every = surface_normals_exhaustive(at, around, 7, radius, 0.05f);
+      ASSERT_EQ(grid.size(), every.size());
+      for (std::size_t i = 0; i < grid.size(); ++i) {
+        ASSERT_EQ(grid[i], every[i]) << "trial " << trial << " radius " << radius << " point " << i;
+        if (radius == 1.0f) {
+          ++total;
+          with_normal += grid[i] != Eigen::Vector2f::Zero() ? 1 : 0;
+        }
+      }
+    }
+  }
+  // The comparison means something: most points on the walls have a normal, not all of them.
+  EXPECT_GT(with_normal, total / 2);
+  EXPECT_LT(with_normal, total);
+  EXPECT_TRUE(surface_normals({}, room_scan(rng, 100), 7, 1.0f, 0.05f).empty());
+  EXPECT_EQ(surface_normals({{0.0f, 0.0f}}, {}, 7, 1.0f, 0.05f)[0], Eigen::Vector2f::Zero());
 }
 
 TEST(ScanMatcher, SurfaceNormalsStopTheCorridorPullTowardsTheMostSeenCells) {

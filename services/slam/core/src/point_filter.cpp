@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 #include <cstdint>
+#include <limits>
 #include <unordered_set>
 
 namespace flydar::slam {
@@ -113,8 +114,49 @@ PointCloud drop_grazing(const PointCloud& ordered, float max_incidence_rad, floa
   return out;
 }
 
-PointCloud surface_normals(const PointCloud& at, const PointCloud& around, int k, float radius_m, float max_flatness) {
+namespace {
+
+// The normal at `p` from its neighbours `near` (squared distance, index into `around`): the k
+// nearest within the radius (ties by index), summed in index order so that the result does not
+// depend on the order they were found in.
+Eigen::Vector2f normal_from(const Eigen::Vector2f& p, const PointCloud& around,
+                            std::vector<std::pair<float, std::size_t>>& near, float max_flatness) {
+  if (near.size() < 3) return Eigen::Vector2f::Zero();
+  std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& [d2, j] : near) mean += around[j].cast<double>();
+  mean /= static_cast<double>(near.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const auto& [d2, j] : near) {
+    const Eigen::Vector2d d = around[j].cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  // Closed-form eigen decomposition of the symmetric 2x2 covariance.
+  const double a = cov(0, 0), b = cov(0, 1), c = cov(1, 1);
+  const double half_trace = 0.5 * (a + c), root = std::hypot(0.5 * (a - c), b);
+  const double larger = half_trace + root, smaller = half_trace - root;
+  if (larger <= 0.0 || smaller > static_cast<double>(max_flatness) * larger) return Eigen::Vector2f::Zero();
+  // Eigenvector of the smaller eigenvalue: perpendicular to the principal direction.
+  const double angle = 0.5 * std::atan2(2.0 * b, a - c);  // principal direction
+  // Near the end of a line the motion along it is seen: such a point keeps its full gradient. A
+  // point is inside its line when neighbours reach at least a third as far on either side.
+  const Eigen::Vector2d tangent(std::cos(angle), std::sin(angle));
+  double ahead = 0.0, behind = 0.0;
+  for (const auto& [d2, j] : near) {
+    const double t = tangent.dot((around[j] - p).cast<double>());
+    ahead = std::max(ahead, t);
+    behind = std::max(behind, -t);
+  }
+  if (std::min(ahead, behind) < std::max(ahead, behind) / 3.0) return Eigen::Vector2f::Zero();
+  return {static_cast<float>(-std::sin(angle)), static_cast<float>(std::cos(angle))};
+}
+
+}  // namespace
+
+PointCloud surface_normals_exhaustive(const PointCloud& at, const PointCloud& around, int k, float radius_m,
+                                      float max_flatness) {
   PointCloud normals(at.size(), Eigen::Vector2f::Zero());
+  if (!(radius_m > 0.0f)) return normals;
   const float r2 = radius_m * radius_m;
   const auto wanted = static_cast<std::size_t>(std::max(k, 3));
   std::vector<std::pair<float, std::size_t>> near;
@@ -124,37 +166,98 @@ PointCloud surface_normals(const PointCloud& at, const PointCloud& around, int k
       const float d2 = (around[j] - at[i]).squaredNorm();
       if (d2 <= r2) near.emplace_back(d2, j);
     }
-    if (near.size() < 3) continue;
     if (near.size() > wanted) {
       std::nth_element(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(wanted), near.end());
       near.resize(wanted);
     }
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (const auto& [d2, j] : near) mean += around[j].cast<double>();
-    mean /= static_cast<double>(near.size());
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (const auto& [d2, j] : near) {
-      const Eigen::Vector2d d = around[j].cast<double>() - mean;
-      cov += d * d.transpose();
+    normals[i] = normal_from(at[i], around, near, max_flatness);
+  }
+  return normals;
+}
+
+PointCloud surface_normals(const PointCloud& at, const PointCloud& around, int k, float radius_m, float max_flatness) {
+  PointCloud normals(at.size(), Eigen::Vector2f::Zero());
+  if (at.empty() || around.empty() || !(radius_m > 0.0f)) return normals;
+  // Bucket `around` into square cells a quarter of the radius wide (wider for a small radius over a
+  // large extent: at most about 4 cells per point), then search rings of cells around each point
+  // until the `k` nearest are surely inside the rings searched, or the rings cover the radius.
+  // Non-finite points are never anyone's neighbour.
+  Eigen::Vector2f lo(std::numeric_limits<float>::max(), std::numeric_limits<float>::max());
+  Eigen::Vector2f hi = -lo;
+  for (const auto& p : around) {
+    if (!p.allFinite()) continue;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  if (lo.x() > hi.x()) return normals;
+  const double x0 = lo.x(), y0 = lo.y();
+  const double extent = std::max(static_cast<double>(hi.x()) - x0, static_cast<double>(hi.y()) - y0);
+  const double max_cells_per_side = std::max(1.0, std::floor(std::sqrt(4.0 * static_cast<double>(around.size()))));
+  const double cell = std::max(0.25 * static_cast<double>(radius_m), extent / max_cells_per_side) * (1.0 + 1e-6);
+  const int rings = static_cast<int>(std::ceil(static_cast<double>(radius_m) / cell));  // these cover the radius
+  const auto cell_of = [&](const Eigen::Vector2f& p, int& cx, int& cy) {
+    // Clamped before the conversion: anything that far out has no neighbours anyway.
+    const double limit = max_cells_per_side + 4.0 * rings + 4.0;
+    cx = static_cast<int>(std::clamp(std::floor((static_cast<double>(p.x()) - x0) / cell), -limit, limit));
+    cy = static_cast<int>(std::clamp(std::floor((static_cast<double>(p.y()) - y0) / cell), -limit, limit));
+  };
+  int nx = 0, ny = 0;
+  cell_of(hi, nx, ny);
+  ++nx;
+  ++ny;
+  // Counting sort by cell (stable: each cell's points in index order).
+  std::vector<std::uint32_t> start(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) + 1, 0);
+  std::vector<std::int64_t> cell_index(around.size(), -1);
+  for (std::size_t j = 0; j < around.size(); ++j) {
+    if (!around[j].allFinite()) continue;
+    int cx = 0, cy = 0;
+    cell_of(around[j], cx, cy);  // within [0, nx) x [0, ny): lo <= p <= hi
+    cell_index[j] = static_cast<std::int64_t>(cy) * nx + cx;
+    ++start[static_cast<std::size_t>(cell_index[j]) + 1];
+  }
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<std::uint32_t> order(start.back());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t j = 0; j < around.size(); ++j)
+    if (cell_index[j] >= 0) order[fill[static_cast<std::size_t>(cell_index[j])]++] = static_cast<std::uint32_t>(j);
+
+  const float r2 = radius_m * radius_m;
+  const auto wanted = static_cast<std::size_t>(std::max(k, 3));
+  std::vector<std::pair<float, std::size_t>> near;
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    if (!at[i].allFinite()) continue;
+    int cx = 0, cy = 0;
+    cell_of(at[i], cx, cy);
+    near.clear();
+    for (int ring = 0; ring <= rings; ++ring) {
+      for (int y = std::max(cy - ring, 0); y <= std::min(cy + ring, ny - 1); ++y) {
+        const bool edge_row = y == cy - ring || y == cy + ring;
+        for (int x = std::max(cx - ring, 0); x <= std::min(cx + ring, nx - 1); ++x) {
+          if (!edge_row && x != cx - ring && x != cx + ring) continue;  // an inner ring's cell
+          const std::size_t c = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x);
+          for (std::uint32_t o = start[c]; o < start[c + 1]; ++o) {
+            const std::size_t j = order[o];
+            const std::pair<float, std::size_t> candidate{(around[j] - at[i]).squaredNorm(), j};
+            if (candidate.first > r2) continue;
+            // The k nearest so far, as a max-heap on (distance, index).
+            if (near.size() < wanted) {
+              near.push_back(candidate);
+              std::push_heap(near.begin(), near.end());
+            } else if (candidate < near.front()) {
+              std::pop_heap(near.begin(), near.end());
+              near.back() = candidate;
+              std::push_heap(near.begin(), near.end());
+            }
+          }
+        }
+      }
+      // Rings 0..ring hold every point within ring x cell of this one: done once the k-th
+      // nearest so far is closer than that (with a margin for rounding).
+      if (ring == 0 || near.size() < wanted) continue;
+      const double reach = static_cast<double>(ring) * cell * (1.0 - 1e-5);
+      if (static_cast<double>(near.front().first) < reach * reach) break;
     }
-    // Closed-form eigen decomposition of the symmetric 2x2 covariance.
-    const double a = cov(0, 0), b = cov(0, 1), c = cov(1, 1);
-    const double half_trace = 0.5 * (a + c), root = std::hypot(0.5 * (a - c), b);
-    const double larger = half_trace + root, smaller = half_trace - root;
-    if (larger <= 0.0 || smaller > static_cast<double>(max_flatness) * larger) continue;
-    // Eigenvector of the smaller eigenvalue: perpendicular to the principal direction.
-    const double angle = 0.5 * std::atan2(2.0 * b, a - c);  // principal direction
-    // Near the end of a line the motion along it is seen: such a point keeps its full gradient. A
-    // point is inside its line when neighbours reach at least a third as far on either side.
-    const Eigen::Vector2d tangent(std::cos(angle), std::sin(angle));
-    double ahead = 0.0, behind = 0.0;
-    for (const auto& [d2, j] : near) {
-      const double t = tangent.dot((around[j] - at[i]).cast<double>());
-      ahead = std::max(ahead, t);
-      behind = std::max(behind, -t);
-    }
-    if (std::min(ahead, behind) < std::max(ahead, behind) / 3.0) continue;
-    normals[i] = Eigen::Vector2f(static_cast<float>(-std::sin(angle)), static_cast<float>(std::cos(angle)));
+    normals[i] = normal_from(at[i], around, near, max_flatness);
   }
   return normals;
 }

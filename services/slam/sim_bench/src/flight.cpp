@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <sstream>
 
 #include "flydar/common/frames.hpp"
 #include "flydar/dds/convert.hpp"
@@ -152,6 +153,14 @@ FlightInfo simulate_scans(const FlightOptions& o, const std::function<void(const
   for (const auto& [reason, n] : st.dropped_revolutions) info.assembler_dropped["revolution " + reason] += n;
   for (const auto& [reason, n] : st.dropped_samples) info.assembler_dropped["samples " + reason] += n;
   return info;
+}
+
+std::vector<std::string> split_commas(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
 }
 
 std::vector<slam::StampedPose2> truth_at(const FlightInfo& info, const std::vector<slam::StampedPose2>& stamps) {

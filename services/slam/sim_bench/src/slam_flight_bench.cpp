@@ -16,7 +16,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 
 #include "flydar/common/cli.hpp"
 #include "flydar/slam/config.hpp"
@@ -35,14 +34,6 @@ struct Row {
   std::uint64_t scans = 0, accepted = 0, matched = 0, loops = 0, nodes = 0, submaps = 0;
   std::uint64_t slam_memory_bytes = 0;
 };
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 Row run_child(const FlightOptions& o, const slam::SlamConfig& config, const std::string& out_dir) {
   const FlightResult r = run_flight(o, config);
@@ -129,12 +120,12 @@ int main(int argc, char** argv) {
     if (auto rc = flydar::cli::parse(app, argc, argv)) return *rc;
     const flydar::slam::SlamConfig config = flydar::slam::load_slam_config_file(config_path);
     std::vector<RateSource> sources;
-    for (const auto& r : split(rates)) {
+    for (const auto& r : split_commas(rates)) {
       if (r == "estimator") sources.push_back(RateSource::Estimator);
       else if (r == "truth") sources.push_back(RateSource::Truth);
       else throw flydar::cli::UsageError("--rates: unknown source '" + r + "' (estimator, truth)");
     }
-    for (const auto& world : split(worlds)) flydar::sim::World::load(world);  // a bad name: exit 2 before any run
+    for (const auto& world : split_commas(worlds)) flydar::sim::World::load(world);  // a bad name: exit 2 before any run
     if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
     std::printf("SLAM on simulated survey flights (seed %llu, config %s)\n\n", static_cast<unsigned long long>(seed),
                 config_path.c_str());
@@ -142,7 +133,7 @@ int main(int argc, char** argv) {
                 "run CPU s | peak RSS MB | SLAM MB | nodes | submaps | loops | goals |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     int failures = 0;
-    for (const auto& world : split(worlds)) {
+    for (const auto& world : split_commas(worlds)) {
       for (const RateSource source : sources) {
         FlightOptions o;
         o.world = world;

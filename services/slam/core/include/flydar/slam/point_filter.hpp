@@ -15,11 +15,6 @@ PointCloud voxel_filter(const PointCloud& points, float voxel_m);
 std::vector<std::size_t> voxel_filter_indices(const PointCloud& points, float voxel_m);
 PointCloud adaptive_voxel_filter(const PointCloud& points, int min_points, float max_voxel_m);
 
-// The unit surface normal at each point of `at`, from the `k` nearest points of `around` within
-// `radius_m` (principal components): zero where fewer than 3 are found or where they do not lie
-// along a line (smaller over larger covariance eigenvalue above `max_flatness`), and zero near a
-// line's end (neighbours reach less than a third as far on one side as on the other), where the
-// motion along the line is seen. The sign is arbitrary.
 // Points every `step_m` on the segment between consecutive returns of a scan (in beam order) that
 // lie on one straight surface: at most `max_gap_m` apart, and the returns before and after them
 // continue the line (within `tolerance_m` of it, outwards), and seen by neighbouring beams (at most
@@ -33,6 +28,16 @@ PointCloud fill_surfaces(const PointCloud& ordered, float max_gap_m, float toler
 // normal. Such a wall is hit in spots the beams' pattern places.
 PointCloud drop_grazing(const PointCloud& ordered, float max_incidence_rad, float tolerance_m);
 
+// The unit surface normal at each point of `at`, from the `k` nearest points of `around` within
+// `radius_m` (principal components): zero where fewer than 3 are found or where they do not lie
+// along a line (smaller over larger covariance eigenvalue above `max_flatness`), and zero near a
+// line's end (neighbours reach less than a third as far on one side as on the other), where the
+// motion along the line is seen. The sign is arbitrary.
+// The neighbours come from a bucket grid (cells a quarter of `radius_m`, searched in rings until
+// the k nearest are surely found); ties in distance go to the lower index, and the result is
+// identical to surface_normals_exhaustive(), which compares every pair (the reference).
 PointCloud surface_normals(const PointCloud& at, const PointCloud& around, int k, float radius_m, float max_flatness);
+PointCloud surface_normals_exhaustive(const PointCloud& at, const PointCloud& around, int k, float radius_m,
+                                      float max_flatness);
 
 }  // namespace flydar::slam

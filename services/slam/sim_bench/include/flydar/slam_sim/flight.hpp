@@ -33,6 +33,9 @@ enum class RateSource {
 };
 const char* rate_source_name(RateSource r);
 
+// "lab,office" -> {"lab", "office"} (empty items dropped): the benches' comma-separated options.
+std::vector<std::string> split_commas(const std::string& list);
+
 struct FlightOptions {
   std::string world = "lab";       // lab | office | a map_server YAML
   std::string scenario = "survey";
