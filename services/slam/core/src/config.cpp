@@ -68,6 +68,7 @@ void load_slam_config(ConfigMap& m, SlamConfig& c) {
       .get("loop_max_distance_m", c.loop_max_distance_m, 0.0, 1e4)
       .get("loop_linear_window_m", c.loop_linear_window_m, 0.0, 1e3)
       .get("loop_wide_window_m", c.loop_wide_window_m, 0.0, 1e3)
+      .get("loop_wide_from_odometry", c.loop_wide_from_odometry)
       .get("loop_wide_min_score", c.loop_wide_min_score, 0.1, 0.9)
       .get("loop_wide_min_path_m", c.loop_wide_min_path_m, 0.0, 1e6)
       .get("loop_wide_every_n_nodes", c.loop_wide_every_n_nodes, 1, 100000)

@@ -51,11 +51,13 @@ const LoopGrids& PoseGraph::loop_grids_of(int si) {
   return *gs.loop_grids;
 }
 
-std::optional<Rigid2> PoseGraph::match_in_submap(int node_index, int si, double window_m, double min_score) {
+std::optional<Rigid2> PoseGraph::match_in_submap(int node_index, int si, double window_m, double min_score,
+                                                 const std::optional<Rigid2>& T_submap_node_guess) {
   GraphSubmap& gs = submaps_[static_cast<std::size_t>(si)];
   const GraphNode& node = nodes_[static_cast<std::size_t>(node_index)];
   const Rigid2 submap_local = gs.submap->local_pose();
-  const Rigid2 guess = submap_local * (gs.global_pose.inverse() * node.global_pose);  // T_grid_node
+  const Rigid2 guess =
+      submap_local * (T_submap_node_guess ? *T_submap_node_guess : gs.global_pose.inverse() * node.global_pose);  // T_grid_node
   FastMatchOptions fo;
   fo.linear_window_m = window_m;
   fo.angular_window_rad = config_.loop_angular_window_rad;
@@ -101,6 +103,14 @@ bool PoseGraph::search(int node_index, int submap_index_) {
   return true;
 }
 
+Rigid2 wide_search_estimate(const Rigid2& T_global_submap, const Rigid2& T_global_last_node,
+                            const std::optional<Rigid2>& last_node_odometry, const Rigid2& T_global_node,
+                            const std::optional<Rigid2>& node_odometry, bool from_odometry) {
+  if (from_odometry && last_node_odometry && node_odometry)
+    return T_global_submap.inverse() * T_global_last_node * (last_node_odometry->inverse() * *node_odometry);
+  return T_global_submap.inverse() * T_global_node;
+}
+
 std::vector<std::size_t> agreeing_candidates(const std::vector<WideLoopCandidate>& pool, const WideLoopCandidate& c,
                                              double max_m, double max_rad) {
   std::vector<std::size_t> out;
@@ -117,11 +127,18 @@ bool PoseGraph::wide_search(int node_index) {
   const GraphNode& node = nodes_[static_cast<std::size_t>(node_index)];
   // The nearest finished submaps far enough along the path.
   std::vector<std::pair<double, int>> near;
+  // Where the node is in a submap's frame: from the graph's estimates, or (loop_wide_from_odometry)
+  // from the submap's last node and the odometry since it.
+  const auto estimate_in = [&](const GraphSubmap& gs) {
+    const GraphNode& last = nodes_[static_cast<std::size_t>(gs.nodes.back())];
+    return wide_search_estimate(gs.global_pose, last.global_pose, last.odometry, node.global_pose, node.odometry,
+                                config_.loop_wide_from_odometry);
+  };
   for (int si = 0; si < static_cast<int>(submaps_.size()); ++si) {
     const GraphSubmap& gs = submaps_[static_cast<std::size_t>(si)];
     if (!gs.submap->finished || gs.nodes.empty()) continue;
     if (node.path_m - nodes_[static_cast<std::size_t>(gs.nodes.back())].path_m < config_.loop_wide_min_path_m) continue;
-    const double d = (gs.global_pose.inverse() * node.global_pose).norm();
+    const double d = estimate_in(gs).norm();
     if (d > config_.loop_max_distance_m + config_.loop_wide_window_m) continue;
     near.emplace_back(d, si);
   }
@@ -135,7 +152,7 @@ bool PoseGraph::wide_search(int node_index) {
     const GraphSubmap& gs = submaps_[static_cast<std::size_t>(si)];
     const Rigid2 estimate = gs.global_pose.inverse() * node.global_pose;  // T_submap_node
     const std::optional<Rigid2> match =
-        match_in_submap(node_index, si, config_.loop_wide_window_m, config_.loop_wide_min_score);
+        match_in_submap(node_index, si, config_.loop_wide_window_m, config_.loop_wide_min_score, estimate_in(gs));
     if (!match) continue;
     WideLoopCandidate c;
     c.node = node_index;

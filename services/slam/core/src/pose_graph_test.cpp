@@ -34,5 +34,31 @@ TEST(WideLoopCandidates, AgreeOnlyOnTheSameSubmapFromOtherNodesWithinTheToleranc
   EXPECT_TRUE(agreeing_candidates({}, now, 0.5, 0.035).empty());
 }
 
+TEST(WideSearchEstimate, FromTheSubmapsLastNodeAndTheOdometrySinceWhenBothHaveIt) {
+  // The graph's estimate of the node has turned 30 deg away over a long loop; the odometry has not.
+  const Rigid2 submap{10.0, 5.0, 0.5};
+  const Rigid2 last{12.0, 6.0, 0.6};  // the submap's last node
+  const Rigid2 odometry_last{100.0, 50.0, -1.0};
+  const Rigid2 odometry_since{40.0, -3.0, 2.0};  // 840 m later it would be more; the geometry is the same
+  const Rigid2 odometry_now = odometry_last * odometry_since;
+  const Rigid2 truth = last * odometry_since;
+  const Rigid2 drifted = truth * Rigid2{3.0, -2.0, 0.52};
+  const Rigid2 from_odometry = wide_search_estimate(submap, last, odometry_last, drifted, odometry_now, true);
+  const Rigid2 expected = submap.inverse() * truth;
+  EXPECT_NEAR(from_odometry.x, expected.x, 1e-9);
+  EXPECT_NEAR(from_odometry.y, expected.y, 1e-9);
+  EXPECT_NEAR(from_odometry.theta, expected.theta, 1e-9);
+  // Off, or without odometry at either node: the graph's estimate.
+  const Rigid2 graph = submap.inverse() * drifted;
+  for (const Rigid2& e : {wide_search_estimate(submap, last, odometry_last, drifted, odometry_now, false),
+                          wide_search_estimate(submap, last, std::nullopt, drifted, odometry_now, true),
+                          wide_search_estimate(submap, last, odometry_last, drifted, std::nullopt, true)}) {
+    EXPECT_NEAR(e.x, graph.x, 1e-9);
+    EXPECT_NEAR(e.y, graph.y, 1e-9);
+    EXPECT_NEAR(e.theta, graph.theta, 1e-9);
+  }
+  EXPECT_GT((from_odometry.inverse() * graph).norm(), 3.0);
+}
+
 }  // namespace
 }  // namespace flydar::slam

@@ -145,9 +145,14 @@ struct SlamConfig {
   // of different nodes against the same submap agree on the correction (match times estimate^-1,
   // in the submap's frame) within loop_wide_agree_m and loop_wide_agree_rad. Candidates are
   // forgotten after loop_wide_memory_nodes nodes, and when the graph is optimised (the estimates
-  // they were relative to moved).
+  // they were relative to moved). With loop_wide_from_odometry, a node with odometry is looked for
+  // where the odometry since the submap's last node puts it (wide_search_estimate, pose_graph.hpp):
+  // over the hospital's large loop the odometry's heading drifts 0.5-8.5 deg, the scan matching's
+  // up to 30 deg. Round 12: that and the score 0.42 -> 0.38 (the correct matches score 0.38-0.46)
+  // took the hospital with odometry from 0.3138 to 0.2734 m; no other log opens the wide search.
   double loop_wide_window_m = 30.0;
-  double loop_wide_min_score = 0.42;
+  bool loop_wide_from_odometry = true;
+  double loop_wide_min_score = 0.38;
   double loop_wide_min_path_m = 200.0;
   int loop_wide_open_nodes = 200;
   int loop_wide_every_n_nodes = 10;

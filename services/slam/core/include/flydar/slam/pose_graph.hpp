@@ -60,6 +60,14 @@ struct WideLoopCandidate {
 std::vector<std::size_t> agreeing_candidates(const std::vector<WideLoopCandidate>& pool, const WideLoopCandidate& c,
                                              double max_m, double max_rad);
 
+// Where the wide loop search looks for a node in a finished submap (T_submap_node): the graph's
+// estimate, or, with `from_odometry` and odometry at both, the pose of the submap's last node
+// (its estimate) moved by the odometry since it. Over a long loop the odometry's heading can
+// drift less than the scan matching's (Freiburg hospital: 0.5-8.5 deg against up to 35).
+Rigid2 wide_search_estimate(const Rigid2& T_global_submap, const Rigid2& T_global_last_node,
+                            const std::optional<Rigid2>& last_node_odometry, const Rigid2& T_global_node,
+                            const std::optional<Rigid2>& node_odometry, bool from_odometry);
+
 struct PoseGraphStats {
   std::uint64_t loop_searches = 0;
   std::uint64_t loop_closures = 0;
@@ -91,7 +99,8 @@ class PoseGraph {
   bool search(int node, int submap);
   // Branch and bound within `window_m` of the node's estimate in the submap, then the refinement:
   // T_submap_node, or nothing below `min_score`.
-  std::optional<Rigid2> match_in_submap(int node, int submap, double window_m, double min_score);
+  std::optional<Rigid2> match_in_submap(int node, int submap, double window_m, double min_score,
+                                        const std::optional<Rigid2>& T_submap_node_guess = std::nullopt);
   void add_loop_constraint(int submap, int node, const Rigid2& T_submap_node);
   // Loop closure across a long loop (loop_wide_*, config.hpp); true if it closed one.
   bool wide_search(int node);
