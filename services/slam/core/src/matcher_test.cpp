@@ -285,9 +285,13 @@ TEST(SurfaceNormals, TheBucketGridGivesExactlyWhatComparingEveryPairGives) {
   int with_normal = 0, total = 0;
   for (int trial = 0; trial < 20; ++trial) {
     const PointCloud around = room_scan(rng, 360 + 40 * trial);
-    PointCloud at = adaptive_voxel_filter(around, 150, 0.5f);
+    PointCloud finite;  // the match points come from finite returns (prepare_scan drops the rest)
+    for (const auto& p : around)
+      if (p.allFinite()) finite.push_back(p);
+    PointCloud at = adaptive_voxel_filter(finite, 150, 0.5f);
     at.emplace_back(100.0f, -100.0f);  // outside the grid
     at.emplace_back(-6.5f, 4.2f);      // just outside it
+    at.emplace_back(std::numeric_limits<float>::quiet_NaN(), 0.0f);
     for (const float radius : {1.0f, 0.3f, 0.02f, 20.0f}) {
       const PointCloud grid = surface_normals(at, around, 7, radius, 0.05f);
       const PointCloud every = surface_normals_exhaustive(at, around, 7, radius, 0.05f);
