@@ -256,6 +256,21 @@ TEST(SurfaceNormals, AcrossAWallAndNoneAtACornerOrAlone) {
   EXPECT_EQ(normals[2], Eigen::Vector2f::Zero());
 }
 
+TEST(VoxelFilter, KeepsTheFirstPointPerCellAndNeverANonFiniteOrAbsurdOne) {
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const PointCloud points{{0.01f, 0.01f}, {nan, 0.0f}, {0.02f, 0.03f}, {0.0f, inf}, {0.3f, 0.0f},
+                          {-inf, -inf},   {1e30f, -1e30f}, {-0.01f, 0.0f}, {2e30f, -2e30f}};
+  // Cells of 0.1 m: (0,0) first at 0, (3,0) at 4, (-1,0) at 7; the two absurd points share an edge cell.
+  EXPECT_EQ(voxel_filter_indices(points, 0.1f), (std::vector<std::size_t>{0, 4, 6, 7}));
+  const PointCloud kept = voxel_filter(points, 0.1f);
+  ASSERT_EQ(kept.size(), 4u);
+  for (const auto& p : kept) EXPECT_TRUE(p.allFinite());
+  // The adaptive filter bisects down to cells that keep enough points, finite ones only.
+  const PointCloud adaptive = adaptive_voxel_filter(points, 5, 0.5f);
+  for (const auto& p : adaptive) EXPECT_TRUE(p.allFinite());
+  EXPECT_LE(adaptive.size(), 6u);
+}
+
 // A scan of a room from inside: four walls, a pillar, clutter, and bad returns.
 PointCloud room_scan(std::mt19937& rng, int beams) {
   std::normal_distribution<float> noise(0.0f, 0.01f);

@@ -15,10 +15,14 @@ std::vector<std::size_t> voxel_filter_indices(const PointCloud& points, float vo
   std::unordered_set<std::uint64_t> seen;
   seen.reserve(points.size() * 2);
   const float inv = 1.0f / voxel_m;
+  // Cell indices beyond the int32 range (absurd coordinates) share the edge cells; non-finite
+  // points are never kept (callers count them: prepare_scan).
+  constexpr float kLimit = 2.1e9f;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector2f& p = points[i];
-    const auto ix = static_cast<std::int32_t>(std::floor(p.x() * inv));
-    const auto iy = static_cast<std::int32_t>(std::floor(p.y() * inv));
+    if (!p.allFinite()) continue;
+    const auto ix = static_cast<std::int32_t>(std::clamp(std::floor(p.x() * inv), -kLimit, kLimit));
+    const auto iy = static_cast<std::int32_t>(std::clamp(std::floor(p.y() * inv), -kLimit, kLimit));
     const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(ix)) << 32) |
                               static_cast<std::uint32_t>(iy);
     if (seen.insert(key).second) out.push_back(i);

@@ -2,7 +2,8 @@
 // Point-cloud reduction before matching: a voxel filter (one point per occupied square cell, the
 // first one seen) and the adaptive voxel filter of Hess et al. (ICRA 2016; Cartographer's
 // adaptive_voxel_filter): the largest voxel edge, found by bisection, that still leaves at least
-// `min_points` points. Both are deterministic and keep the input order.
+// `min_points` points. Both are deterministic and keep the input order; non-finite points are
+// never kept (the adaptive filter returns its input unchanged when it has `min_points` or fewer).
 #include <cstddef>
 #include <vector>
 
