@@ -36,6 +36,8 @@ void load_slam_config(ConfigMap& m, SlamConfig& c) {
       .get("odometry_trust_rotation_rad", c.odometry_trust_rotation_rad, 0.0, 1.0)
       .get("odometry_trust_scans", c.odometry_trust_scans, 1, 100000)
       .get("odometry_trust_scale", c.odometry_trust_scale, 0.0, 1e4)
+      .get("odometry_proven_angular_window_rad", c.odometry_proven_angular_window_rad, 0.0, 3.2)
+      .get("local_unknown_young_scans", c.local_unknown_young_scans, 0, 100000)
       .get("correlative_linear_window_m", c.correlative_linear_window_m, 0.0, 10.0)
       .get("correlative_angular_window_rad", c.correlative_angular_window_rad, 0.0, 3.15)
       .get("correlative_linear_rate_m_s", c.correlative_linear_rate_m_s, 0.0, 100.0)

@@ -142,6 +142,9 @@ LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std:
   const double prior_scale = p.odometry_distrusted ? config_.odometry_disagreement_prior_scale : 1.0;
   p.odometry_proven = p.trusted_odometry && config_.odometry_trust_scale > 0.0 && odometry_proven();
   const double translation_scale = p.odometry_proven ? config_.odometry_trust_scale : 1.0;
+  // Proven odometry bounds the rotation search (odometry_proven_angular_window_rad).
+  if (p.odometry_proven && config_.odometry_proven_angular_window_rad > 0.0)
+    p.search.angular_window_rad = std::min(p.search.angular_window_rad, config_.odometry_proven_angular_window_rad);
   p.search.translation_cost = prior_scale * translation_scale * config_.correlative_translation_cost;
   p.search.rotation_cost = prior_scale * config_.correlative_rotation_cost;
   p.refine_translation_weight = prior_scale * translation_scale * config_.refine_translation_weight;
@@ -158,11 +161,16 @@ const FastMatcher& LocalTracker::target_matcher(const Submap& target) {
     matcher_.reset();  // before building the next: never two at a time
     matcher_ = std::make_unique<FastMatcher>(target.grid, config_.local_branch_depth,
                                              static_cast<float>(config_.local_score_floor),
-                                             static_cast<float>(config_.local_unknown_probability));
+                                             static_cast<float>(unknown_for(target)));
     matcher_target_ = &target;
     matcher_scans_ = target.num_scans;
   }
   return *matcher_;
+}
+
+double LocalTracker::unknown_for(const Submap& target) const {
+  // A young target (the log's first submap, its first scans): never-observed cells neutral.
+  return target.num_scans < config_.local_unknown_young_scans ? 0.5 : config_.local_unknown_probability;
 }
 
 bool LocalTracker::odometry_proven() const {
@@ -245,7 +253,7 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
       ro.translation_weight = predicted.refine_translation_weight;
       ro.rotation_weight = predicted.refine_rotation_weight;
       ro.max_iterations = config_.refine_max_iterations;
-      ro.unknown_probability = static_cast<float>(config_.local_unknown_probability);
+      ro.unknown_probability = static_cast<float>(unknown_for(*target));
       ro.free_direction_floor = use_normals ? config_.refine_free_direction_floor : 0.0;
       const Rigid2 prior{centre.x, centre.y, start.theta};
       m.refined = refine_match(target->grid, prior, start, points, ro, normals_or_none);

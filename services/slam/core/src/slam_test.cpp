@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <random>
 #include <utility>
 
@@ -170,11 +171,11 @@ TEST(Slam, DeskewsScansMeasuredWhileMoving) {
   std::printf("moving scans: position error RMS / max, skewed %.4f / %.4f m, de-skewed %.4f / %.4f m\n", skewed_rms,
               skewed_max, deskewed_rms, deskewed_max);
   EXPECT_EQ(deskewed.counters.scans_accepted, deskewed.truth.size());
-  // Measured: skewed 0.177 m, de-skewed 0.042 m (0.024 with deskew_refinements 1: the path turns
-  // on the spot at its waypoints, where the velocity of the last scans is wrong; the static,
-  // non-uniform run above: 0.045 m).
-  EXPECT_GT(skewed_rms, 0.1);
-  EXPECT_LT(deskewed_rms, 0.06);
+  // Measured: skewed 0.068 m, de-skewed 0.018 m (before local_unknown_young_scans, whose first
+  // submap of the 5 scans at rest held the start back: 0.177 / 0.042 m; the path turns on the spot
+  // at its waypoints, where the velocity of the last scans is wrong).
+  EXPECT_GT(skewed_rms, 0.05);
+  EXPECT_LT(deskewed_rms, 0.03);
   EXPECT_LT(deskewed_rms, skewed_rms / 3.0);
 }
 
@@ -343,6 +344,85 @@ TEST(Slam, ProvesOdometryWhoseRotationAgreesWithTheScans) {
     }
     EXPECT_EQ(slam.counters().odometry_distrusted, 0u);
   }
+}
+
+// A long corridor (its end beyond the 30 m the SLAM uses), 1 deg beams over 180 deg as the
+// Freiburg hospital's: one scan, a pause, then 0.2 m a scan with perfect odometry. The first
+// submap is that one scan; with its never-observed cells at 0.1 the scans are pulled back into it
+// and the match stays behind the odometry, with them neutral while it is young it follows.
+double corridor_start_error(int young_scans) {
+  std::vector<test::Segment> world;
+  world.push_back({{-2.0, -1.5}, {60.0, -1.5}});
+  world.push_back({{-2.0, 1.5}, {60.0, 1.5}});
+  world.push_back({{-2.0, -1.5}, {-2.0, 1.5}});
+  for (double x = 4.0; x < 60.0; x += 7.3) world.push_back({{x, 1.5}, {x + 0.4, 1.2}});  // a few door frames
+  for (auto& seg : world) {
+    seg.a += Eigen::Vector2d(0.0123, 0.0217);
+    seg.b += Eigen::Vector2d(0.0123, 0.0217);
+  }
+  test::ScanOptions o;
+  o.beams = 180;
+  o.fov_rad = std::numbers::pi;
+  o.range_max_m = 80.0f;
+  o.noise_m = 0.01;
+  std::mt19937 rng(3);
+  SlamConfig config;
+  config.use_odometry = true;
+  config.local_unknown_young_scans = young_scans;
+  Slam slam(config);
+  std::int64_t t = 1'000'000'000;
+  ScanResult last;
+  double x = 0.0;
+  for (int i = 0; i < 25; ++i) {
+    Scan s = test::make_scan(world, {x, 0.0, 0.0}, t, o, rng);
+    s.odometry = Rigid2{x, 0.0, 0.0};
+    last = slam.add_scan(s);
+    EXPECT_TRUE(last.accepted) << i;
+    t += i == 0 ? 160'000'000'000 : 600'000'000;
+    x += 0.2;
+  }
+  return std::abs(last.pose.x - (x - 0.2));
+}
+
+TEST(Slam, FollowsTheOdometryOutOfAFirstSubmapOfOneScan) {
+  const double young = corridor_start_error(SlamConfig{}.local_unknown_young_scans);
+  const double never = corridor_start_error(0);
+  EXPECT_LT(young, 0.1) << "never-young: " << never;
+  EXPECT_GT(never, 0.5) << "young: " << young;
+}
+
+// Proven odometry bounds the rotation search: after 80 scans standing still with odometry that says
+// so, a scan turned 0.3 rad while the odometry says it did not is matched within the bound of the
+// odometry's rotation; with the bound off it follows the scan.
+double turn_against_proven_odometry(double window_rad) {
+  SlamConfig config;
+  config.use_odometry = true;
+  config.odometry_proven_angular_window_rad = window_rad;
+  Slam slam(config);
+  static const auto world = test::make_room();
+  std::mt19937 rng(1);
+  std::int64_t t = 1'000'000'000;
+  for (int i = 0; i < 80; ++i, t += 100'000'000) {
+    Scan s = test::make_scan(world, {0.0, 0.0, 0.0}, t, {}, rng);
+    s.odometry = Rigid2{0.0, 0.0, 0.0};
+    EXPECT_TRUE(slam.add_scan(s).accepted);
+  }
+  Scan turned = test::make_scan(world, {0.0, 0.0, 0.3}, t, {}, rng);
+  turned.odometry = Rigid2{0.0, 0.0, 0.0};
+  const ScanResult r = slam.add_scan(turned);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_STREQ(r.prediction_source, "odometry_proven");
+  return r.pose.theta;
+}
+
+TEST(Slam, ProvenOdometryBoundsTheRotationSearch) {
+  const double bound = SlamConfig{}.odometry_proven_angular_window_rad;
+  ASSERT_GT(bound, 0.0);
+  // The refinement may take the angle a little beyond the search's bound, not to the scan's 0.3.
+  const double bounded = turn_against_proven_odometry(bound);
+  EXPECT_LT(std::abs(bounded), bound + 0.04);
+  EXPECT_NEAR(turn_against_proven_odometry(0.0), 0.3, 0.01);
+  EXPECT_NEAR(turn_against_proven_odometry(0.5), 0.3, 0.01);  // a bound wider than the turn
 }
 
 // The room's survey with perfect odometry: the matches across walls (surface normals and the

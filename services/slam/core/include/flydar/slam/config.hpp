@@ -88,6 +88,13 @@ struct SlamConfig {
   // (kMinProbability) penalises points that fall into space the submap has not seen yet, which
   // drags scans back into the seen part along corridors and in motion-filtered logs; 0.5 is neutral.
   double local_unknown_probability = 0.1;
+  // While the matching target holds fewer scans than this, its never-observed cells count as 0.5
+  // instead (neutral): a log's first submap is its first scan alone, and at 0.1 everything beyond
+  // that one view pulls the next scans back into it (Freiburg hospital: the robot drives 0.2 m a
+  // scan and the match stays put for 80 s; its first 400 s 0.574 -> 0.021 m with 10). Only the
+  // start of a log has such a target: the target is the older of two active submaps, which has
+  // scans_per_submap scans once the second one starts.
+  int local_unknown_young_scans = 10;
   double refine_occupied_weight = 1.0;
   double refine_translation_weight = 1.0;   // pull towards the predicted translation
   double refine_rotation_weight = 1.0;      // pull towards the correlative angle
@@ -128,6 +135,13 @@ struct SlamConfig {
   double odometry_trust_rotation_rad = 0.0052;  // 0.3 deg
   int odometry_trust_scans = 101;
   double odometry_trust_scale = 100.0;
+  // Proven odometry also bounds the correlative search's rotation to this (0: off). Where few
+  // returns are in range (the hospital's halls: 60 within 30 m, 3 within 10 m) the match's
+  // rotation jitters by 5-20 deg a scan while the proven odometry turns smoothly; those slips, not
+  // the translation, broke the hospital's loops. Round 13 (with 10 young scans): the hospital with
+  // odometry 0.2734 -> 0.1450 m (0.035 / 0.05 / 0.07 rad: 0.1541 / 0.1439 / 0.1495); MIT CSAIL
+  // 0.0289 at 0.1, but 0.0329 / 0.0302 at 0.05 / 0.07. The refinement still adjusts the angle.
+  double odometry_proven_angular_window_rad = 0.1;  // 5.7 deg
   double max_speed_m_s = 10.0;        // a match implying more is a "huge jump": rejected and counted
   double max_turn_rate_rad_s = 20.0;
 

@@ -80,6 +80,8 @@ class LocalTracker {
   bool motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const;
   // The odometry's rotation has agreed with the matches lately (odometry_trust_*, config.hpp).
   bool odometry_proven() const;
+  // What never-observed cells of `target` count as in local matching (local_unknown_young_scans).
+  double unknown_for(const Submap& target) const;
   const FastMatcher& target_matcher(const Submap& target);
 
   SlamConfig config_;
