@@ -93,7 +93,8 @@ struct SlamConfig {
   // that one view pulls the next scans back into it (Freiburg hospital: the robot drives 0.2 m a
   // scan and the match stays put for 80 s; its first 400 s 0.574 -> 0.021 m with 10). Only the
   // start of a log has such a target: the target is the older of two active submaps, which has
-  // scans_per_submap scans once the second one starts.
+  // scans_per_submap scans once the second one starts. The hospital's whole log is sensitive to
+  // the count (5 / 10: 0.138 / 0.145 m; 20 / 30: 7.95 / 1.65, its large loop lost; README round 13).
   int local_unknown_young_scans = 10;
   double refine_occupied_weight = 1.0;
   double refine_translation_weight = 1.0;   // pull towards the predicted translation
