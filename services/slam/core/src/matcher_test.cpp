@@ -431,10 +431,7 @@ TEST(ScanMatcher, ACorridorMapOfFilledWallsScoresTheMovedPoseAboveTheRestingOne)
   world.push_back({{-2.0, -1.0}, {20.0, -1.0}});
   world.push_back({{-2.0, 1.0}, {20.0, 1.0}});
   world.push_back({{20.0, -1.0}, {20.0, 1.0}});
-  for (auto& seg : world) {
-    seg.a += Eigen::Vector2d(0.0123, 0.0217);
-    seg.b += Eigen::Vector2d(0.0123, 0.0217);
-  }
+  test::off_cell_edges(world);
   test::ScanOptions o;
   o.beams = 180;
   o.fov_rad = std::numbers::pi;

@@ -356,10 +356,7 @@ double corridor_start_error(int young_scans) {
   world.push_back({{-2.0, 1.5}, {60.0, 1.5}});
   world.push_back({{-2.0, -1.5}, {-2.0, 1.5}});
   for (double x = 4.0; x < 60.0; x += 7.3) world.push_back({{x, 1.5}, {x + 0.4, 1.2}});  // a few door frames
-  for (auto& seg : world) {
-    seg.a += Eigen::Vector2d(0.0123, 0.0217);
-    seg.b += Eigen::Vector2d(0.0123, 0.0217);
-  }
+  test::off_cell_edges(world);
   test::ScanOptions o;
   o.beams = 180;
   o.fov_rad = std::numbers::pi;

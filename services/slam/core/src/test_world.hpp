@@ -17,6 +17,15 @@ struct Segment {
   Eigen::Vector2d a, b;
 };
 
+// Moves every segment off the 5 cm cell edges, so that walls do not all start exactly on a cell
+// boundary.
+inline void off_cell_edges(std::vector<Segment>& world) {
+  for (auto& seg : world) {
+    seg.a += Eigen::Vector2d(0.0123, 0.0217);
+    seg.b += Eigen::Vector2d(0.0123, 0.0217);
+  }
+}
+
 // A 16 m x 10 m room with an inner wall, pillars and boxes: structure in every direction.
 inline std::vector<Segment> make_room() {
   std::vector<Segment> s;
@@ -34,11 +43,7 @@ inline std::vector<Segment> make_room() {
   box(0.5, -2, 1.0, -1.5);
   s.push_back({{-7, -3}, {-4, -4}});  // slanted wall
   s.push_back({{5, 3}, {7, 4.5}});
-  // Off the 5 cm cell edges, so that walls do not all start exactly on a cell boundary.
-  for (auto& seg : s) {
-    seg.a += Eigen::Vector2d(0.0123, 0.0217);
-    seg.b += Eigen::Vector2d(0.0123, 0.0217);
-  }
+  off_cell_edges(s);
   return s;
 }
 
