@@ -8,7 +8,8 @@
 //   relations: what using the odometry has to improve on.
 //   --trace-out: a CSV per run, one line per scan: the local tracker's prediction and match beside
 //   the odometry (where a run stalls, slips or distrusts its odometry); written by the child, so
-//   its time counts in the run's.
+//   its time counts in the run's. Beside it a CSV of the loop closures, each with its residual
+//   after the final optimisation (how far the graph leaves the node from where the closure puts it).
 //   --tum-out: the trajectories only (no map: peak RSS stays that of the SLAM run itself).
 //   --seconds: only the first S seconds of each log (and the relations inside them), for fast
 //   iteration; the full logs are the benchmark.
@@ -158,6 +159,27 @@ eval::slam::RelationMetric odometry_alone(const std::string& log, const std::str
   return eval::slam::relation_metric(trajectory, relations_within(relations_path, trajectory, seconds));
 }
 
+// With --trace-out: one line per loop closure, after the final optimisation (PoseGraph::loop_residual:
+// where the closure puts its node, in the frame of the node's final estimate).
+void write_loop_closures(const std::string& path, const slam::PoseGraph& graph) {
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  std::fprintf(out,
+               "node_stamp_s,node,submap,submap_first_stamp_s,submap_last_stamp_s,wide,score,residual_x_m,"
+               "residual_y_m,residual_theta_deg,residual_m\n");
+  const auto stamp_s = [&](int node) {
+    return static_cast<double>(graph.nodes()[static_cast<std::size_t>(node)].stamp_ns) * 1e-9;
+  };
+  for (const auto& loop : graph.loop_closures()) {
+    const auto& submap_nodes = graph.submaps()[static_cast<std::size_t>(loop.submap)].nodes;
+    const slam::Rigid2 r = graph.loop_residual(loop);
+    std::fprintf(out, "%.6f,%d,%d,%.6f,%.6f,%d,%.4f,%.4f,%.4f,%.3f,%.4f\n", stamp_s(loop.node), loop.node, loop.submap,
+                 stamp_s(submap_nodes.front()), stamp_s(submap_nodes.back()), loop.wide ? 1 : 0, loop.score, r.x, r.y,
+                 r.theta * 180.0 / std::numbers::pi, r.norm());
+  }
+  if (std::fclose(out) != 0) throw std::runtime_error("cannot write '" + path + "'");
+}
+
 void run_child(const Dataset& d, const std::string& dir, bool odometry, const slam::SlamConfig& base,
                const std::string& out_dir, const std::string& tum_dir, const std::string& trace_dir, double seconds,
                int fd) {
@@ -167,6 +189,8 @@ void run_child(const Dataset& d, const std::string& dir, bool odometry, const sl
   const std::string trace =
       trace_dir.empty() ? std::string{} : trace_dir + "/" + d.name + (odometry ? "-odom" : "-noodom") + ".trace.csv";
   const auto r = run_excerpt(dir + "/" + d.log, s, seconds, trace);
+  if (!trace_dir.empty())
+    write_loop_closures(trace_dir + "/" + d.name + (odometry ? "-odom" : "-noodom") + ".loops.csv", s.graph());
   const auto m =
       eval::slam::relation_metric(r.trajectory, relations_within(dir + "/" + d.relations, r.trajectory, seconds));
   std::ostringstream o;
@@ -213,7 +237,8 @@ int main(int argc, char** argv) {
     app.add_option("--trace-out", trace_dir,
                    "folder for a per-scan trace (CSV) of each run: the odometry's, predicted and matched motion "
                    "since the previous accepted scan (each in the frame of its previous pose), score, search window, "
-                   "where the prediction came from, node and loop closure");
+                   "where the prediction came from, node and loop closure; and one of the loop closures: node, "
+                   "submap, score and residual after the final optimisation");
     app.add_option("--seconds", seconds, "only the first S seconds of each log (0: all)")->check(CLI::NonNegativeNumber);
     if (auto rc = cli::parse(app, argc, argv)) return *rc;
     slam::SlamConfig config;

@@ -51,8 +51,9 @@ const LoopGrids& PoseGraph::loop_grids_of(int si) {
   return *gs.loop_grids;
 }
 
-std::optional<Rigid2> PoseGraph::match_in_submap(int node_index, int si, double window_m, double min_score,
-                                                 const std::optional<Rigid2>& T_submap_node_guess) {
+std::optional<PoseGraph::LoopMatch> PoseGraph::match_in_submap(int node_index, int si, double window_m,
+                                                              double min_score,
+                                                              const std::optional<Rigid2>& T_submap_node_guess) {
   GraphSubmap& gs = submaps_[static_cast<std::size_t>(si)];
   const GraphNode& node = nodes_[static_cast<std::size_t>(node_index)];
   const Rigid2 submap_local = gs.submap->local_pose();
@@ -72,20 +73,27 @@ std::optional<Rigid2> PoseGraph::match_in_submap(int node_index, int si, double 
   ro.rotation_weight = 1.0;
   ro.max_iterations = config_.refine_max_iterations;
   const MatchResult fine = refine_match(grids.grid, coarse.pose, coarse.pose, node.loop_points, ro);
-  return submap_local.inverse() * fine.pose;
+  return LoopMatch{submap_local.inverse() * fine.pose, coarse.score};
 }
 
-void PoseGraph::add_loop_constraint(int si, int node_index, const Rigid2& T_submap_node) {
+void PoseGraph::add_loop_constraint(int si, int node_index, const LoopMatch& match, bool wide) {
   RelativeConstraint c;
   c.kind = RelativeConstraint::Kind::SubmapNode;
   c.a = si;
   c.b = node_index;
-  c.T_a_b = T_submap_node;
+  c.T_a_b = match.T_submap_node;
   c.translation_weight = config_.loop_translation_weight;
   c.rotation_weight = config_.loop_rotation_weight;
   c.huber_scale = config_.loop_huber_scale;
   constraints_.push_back(c);
+  loops_.push_back({node_index, si, wide, match.score, match.T_submap_node});
   ++stats_.loop_closures;
+}
+
+Rigid2 PoseGraph::loop_residual(const LoopClosureRecord& loop) const {
+  const Rigid2 estimate = submaps_[static_cast<std::size_t>(loop.submap)].global_pose.inverse() *
+                          nodes_[static_cast<std::size_t>(loop.node)].global_pose;  // T_submap_node
+  return estimate.inverse() * loop.T_submap_node;
 }
 
 bool PoseGraph::search(int node_index, int submap_index_) {
@@ -95,10 +103,10 @@ bool PoseGraph::search(int node_index, int submap_index_) {
   if ((gs.global_pose.inverse() * node.global_pose).norm() > config_.loop_max_distance_m) return false;
   if (!sample(gs)) return false;
   ++stats_.loop_searches;
-  const std::optional<Rigid2> match = match_in_submap(node_index, submap_index_, config_.loop_linear_window_m,
-                                                      config_.loop_min_score);
+  const std::optional<LoopMatch> match =
+      match_in_submap(node_index, submap_index_, config_.loop_linear_window_m, config_.loop_min_score);
   if (!match) return false;
-  add_loop_constraint(submap_index_, node_index, *match);
+  add_loop_constraint(submap_index_, node_index, *match, false);
   loops_since_optimization_ = true;
   return true;
 }
@@ -151,20 +159,21 @@ bool PoseGraph::wide_search(int node_index) {
     ++stats_.wide_loop_searches;
     const GraphSubmap& gs = submaps_[static_cast<std::size_t>(si)];
     const Rigid2 estimate = gs.global_pose.inverse() * node.global_pose;  // T_submap_node
-    const std::optional<Rigid2> match =
+    const std::optional<LoopMatch> match =
         match_in_submap(node_index, si, config_.loop_wide_window_m, config_.loop_wide_min_score, estimate_in(gs));
     if (!match) continue;
     WideLoopCandidate c;
     c.node = node_index;
     c.submap = si;
-    c.T_submap_node = *match;
+    c.T_submap_node = match->T_submap_node;
+    c.score = match->score;
     c.correction = c.T_submap_node * estimate.inverse();
     ++stats_.wide_loop_candidates;
     const std::vector<std::size_t> agreeing =
         agreeing_candidates(wide_candidates_, c, config_.loop_wide_agree_m, config_.loop_wide_agree_rad);
     if (static_cast<int>(agreeing.size()) + 1 >= config_.loop_wide_agree) {
       const auto add = [&](const WideLoopCandidate& w) {
-        add_loop_constraint(w.submap, w.node, w.T_submap_node);
+        add_loop_constraint(w.submap, w.node, {w.T_submap_node, w.score}, true);
         ++stats_.wide_loop_closures;
       };
       add(c);

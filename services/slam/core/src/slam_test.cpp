@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -45,6 +46,9 @@ struct RoomRun {
   SlamCounters counters;
   std::uint64_t matcher_builds = 0;
   OccupancyMap map;
+  std::vector<LoopClosureRecord> loops;
+  std::vector<Rigid2> loop_residuals;  // after the final optimisation
+  std::vector<std::vector<int>> submap_nodes;
 };
 
 // Scans along the survey path at 5.8 Hz. `moving`: each scan is measured over its 172 ms while the
@@ -91,6 +95,9 @@ RoomRun run_room(const RoomOptions& options) {
   run.counters = slam.counters();
   run.matcher_builds = slam.graph().stats().matcher_builds;
   run.map = slam.map();
+  run.loops = slam.graph().loop_closures();
+  for (const auto& loop : run.loops) run.loop_residuals.push_back(slam.graph().loop_residual(loop));
+  for (const auto& submap : slam.graph().submaps()) run.submap_nodes.push_back(submap.nodes);
   return run;
 }
 
@@ -116,6 +123,33 @@ TEST(Slam, MapsASimulatedRoomWithNonUniformScans) {
   EXPECT_GT(run.counters.submaps, 2u);
   EXPECT_GT(run.map.width, 300);  // 16 m at 5 cm
   EXPECT_LT(run.map.width, 400);
+}
+
+TEST(Slam, RecordsEachLoopClosureWithItsResidualAfterTheOptimisation) {
+  const RoomRun run = run_room({});
+  ASSERT_EQ(run.loops.size(), run.counters.loop_closures);
+  ASSERT_GT(run.loops.size(), 10u);
+  std::vector<double> residual_m;
+  for (std::size_t i = 0; i < run.loops.size(); ++i) {
+    const LoopClosureRecord& loop = run.loops[i];
+    ASSERT_GE(loop.submap, 0);
+    ASSERT_LT(static_cast<std::size_t>(loop.submap), run.submap_nodes.size());
+    // A loop closure is between a node and a submap it was not inserted into.
+    const auto& own = run.submap_nodes[static_cast<std::size_t>(loop.submap)];
+    EXPECT_FALSE(std::binary_search(own.begin(), own.end(), loop.node));
+    EXPECT_GE(loop.score, loop.wide ? SlamConfig{}.loop_wide_min_score : SlamConfig{}.loop_min_score);
+    residual_m.push_back(run.loop_residuals[i].norm());
+  }
+  // Nearly all of the simulated room's closures are right, and the optimised graph agrees with them
+  // to the centimetre: the residual is each closure against its node's final estimate. (A wrong
+  // closure in the symmetric room, outvoted by the right ones, keeps a residual of metres.)
+  std::sort(residual_m.begin(), residual_m.end());
+  const double median = residual_m[residual_m.size() / 2];
+  const double p95 = residual_m[residual_m.size() * 95 / 100];
+  std::printf("simulated room: %zu loop closures, residual median %.4f m, p95 %.4f m, max %.4f m\n",
+              residual_m.size(), median, p95, residual_m.back());
+  EXPECT_LT(median, 0.005);
+  EXPECT_LT(p95, 0.02);
 }
 
 TEST(Slam, MapTooLargeForMapMaxCellsIsDrawnCoarser) {

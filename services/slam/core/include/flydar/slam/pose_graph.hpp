@@ -52,6 +52,7 @@ struct WideLoopCandidate {
   int node = 0;
   int submap = 0;
   Rigid2 T_submap_node;  // the match
+  double score = 0.0;
   Rigid2 correction;     // the match times the estimate's inverse, in the submap's frame
 };
 
@@ -78,6 +79,17 @@ struct PoseGraphStats {
   std::uint64_t wide_loop_closures = 0;    // and confirmed (also counted in loop_closures)
 };
 
+// One loop closure: node `node` matched in finished submap `submap` at T_submap_node (refined),
+// with the branch-and-bound score it was accepted at (mean probability of its points' cells,
+// loop_min_score or loop_wide_min_score); `wide` when the wide search closed it.
+struct LoopClosureRecord {
+  int node = 0;
+  int submap = 0;
+  bool wide = false;
+  double score = 0.0;
+  Rigid2 T_submap_node;
+};
+
 class PoseGraph {
  public:
   explicit PoseGraph(const SlamConfig& config);
@@ -91,6 +103,12 @@ class PoseGraph {
   // T_global_local: maps the newest local poses into the global frame.
   Rigid2 global_from_local() const;
   const PoseGraphStats& stats() const { return stats_; }
+  // Every loop closure so far, in the order they were added.
+  const std::vector<LoopClosureRecord>& loop_closures() const { return loops_; }
+  // Where the loop closure puts its node, in the frame of the node's current estimate: identity
+  // when the graph agrees with it. After the optimisation, a large residual is a closure the
+  // others outvoted (a wrong match, or a right one the graph could not follow).
+  Rigid2 loop_residual(const LoopClosureRecord& loop) const;
   std::size_t memory_bytes() const;
 
  private:
@@ -99,9 +117,13 @@ class PoseGraph {
   bool search(int node, int submap);
   // Branch and bound within `window_m` of the node's estimate in the submap, then the refinement:
   // T_submap_node, or nothing below `min_score`.
-  std::optional<Rigid2> match_in_submap(int node, int submap, double window_m, double min_score,
-                                        const std::optional<Rigid2>& T_submap_node_guess = std::nullopt);
-  void add_loop_constraint(int submap, int node, const Rigid2& T_submap_node);
+  struct LoopMatch {
+    Rigid2 T_submap_node;
+    double score = 0.0;
+  };
+  std::optional<LoopMatch> match_in_submap(int node, int submap, double window_m, double min_score,
+                                           const std::optional<Rigid2>& T_submap_node_guess = std::nullopt);
+  void add_loop_constraint(int submap, int node, const LoopMatch& match, bool wide);
   // Loop closure across a long loop (loop_wide_*, config.hpp); true if it closed one.
   bool wide_search(int node);
   // The grid and branch-and-bound grids of a finished submap, from the bounded cache.
@@ -111,6 +133,7 @@ class PoseGraph {
   std::vector<GraphNode> nodes_;
   std::vector<GraphSubmap> submaps_;
   std::vector<RelativeConstraint> constraints_;
+  std::vector<LoopClosureRecord> loops_;
   int nodes_since_optimization_ = 0;
   bool loops_since_optimization_ = false;
   PoseGraphStats stats_;
