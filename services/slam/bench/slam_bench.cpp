@@ -186,11 +186,11 @@ void run_child(const Dataset& d, const std::string& dir, bool odometry, const sl
   slam::SlamConfig config = base;
   config.use_odometry = odometry;
   slam::Slam s(config);
-  const std::string trace =
-      trace_dir.empty() ? std::string{} : trace_dir + "/" + d.name + (odometry ? "-odom" : "-noodom") + ".trace.csv";
+  const std::string run_name = d.name + (odometry ? "-odom" : "-noodom");  // the stem of every file it writes
+  const std::string trace = trace_dir.empty() ? std::string{} : trace_dir + "/" + run_name + ".trace.csv";
   const auto r = run_excerpt(dir + "/" + d.log, s, seconds, trace);
   if (!trace_dir.empty())
-    write_loop_closures(trace_dir + "/" + d.name + (odometry ? "-odom" : "-noodom") + ".loops.csv", s.graph());
+    write_loop_closures(trace_dir + "/" + run_name + ".loops.csv", s.graph());
   const auto m =
       eval::slam::relation_metric(r.trajectory, relations_within(dir + "/" + d.relations, r.trajectory, seconds));
   std::ostringstream o;
@@ -203,9 +203,9 @@ void run_child(const Dataset& d, const std::string& dir, bool odometry, const sl
     << s.graph().stats().wide_loop_candidates << " wide_closures " << s.graph().stats().wide_loop_closures << " graph_mb "
     << static_cast<double>(s.memory_bytes()) / (1024.0 * 1024.0) << "\n";
   std::fprintf(stderr, "%s %s: %s", d.name.c_str(), odometry ? "on" : "off", o.str().c_str());
-  if (!tum_dir.empty()) slam::write_tum(tum_dir + "/" + d.name + (odometry ? "-odom" : "-noodom") + ".tum", r.trajectory);
+  if (!tum_dir.empty()) slam::write_tum(tum_dir + "/" + run_name + ".tum", r.trajectory);
   if (!out_dir.empty()) {
-    const std::string stem = out_dir + "/" + d.name + (odometry ? "-odom" : "-noodom");
+    const std::string stem = out_dir + "/" + run_name;
     slam::write_tum(stem + ".tum", r.trajectory);
     const auto map = s.map();
     // At most 4096 pixels a side (a diverged run's map can be hundreds of metres across).

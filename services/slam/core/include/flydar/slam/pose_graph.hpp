@@ -64,7 +64,8 @@ std::vector<std::size_t> agreeing_candidates(const std::vector<WideLoopCandidate
 // Where the wide loop search looks for a node in a finished submap (T_submap_node): the graph's
 // estimate, or, with `from_odometry` and odometry at both, the pose of the submap's last node
 // (its estimate) moved by the odometry since it. Over a long loop the odometry's heading can
-// drift less than the scan matching's (Freiburg hospital: 0.5-8.5 deg against up to 30 in the shipped run, 35 with normals on scans with odometry).
+// drift less than the scan matching's (Freiburg hospital: 0.5-8.5 deg against up to 30 in the
+// shipped run, 35 with normals on scans with odometry).
 Rigid2 wide_search_estimate(const Rigid2& T_global_submap, const Rigid2& T_global_last_node,
                             const std::optional<Rigid2>& last_node_odometry, const Rigid2& T_global_node,
                             const std::optional<Rigid2>& node_odometry, bool from_odometry);
