@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "flydar/common/frames.hpp"
@@ -149,6 +150,7 @@ LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std:
   p.search.rotation_cost = prior_scale * config_.correlative_rotation_cost;
   p.refine_translation_weight = prior_scale * translation_scale * config_.refine_translation_weight;
   p.refine_rotation_weight = prior_scale * config_.refine_rotation_weight;
+  p.after_gap = have_pose_ && !extrapolation && !p.trusted_odometry && dt > config_.velocity_max_gap_s;
   return p;
 }
 
@@ -241,11 +243,11 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
       MatchResult refined;
       std::optional<RangeData> deskewed;  // when de-skewed again
     };
-    const auto match_from = [&](const Rigid2& centre) {
+    const auto match_from = [&](const Rigid2& centre, const FastMatchOptions& search) {
       Match m;
       Rigid2 start = centre;
-      if (co.linear_window_m > 0.0 || co.angular_window_rad > 0.0) {
-        const MatchResult coarse = target_matcher(*target).match(centre, points, co);
+      if (search.linear_window_m > 0.0 || search.angular_window_rad > 0.0) {
+        const MatchResult coarse = target_matcher(*target).match(centre, points, search);
         if (coarse.ok) start = coarse.pose;
       }
       RefineOptions ro;
@@ -264,12 +266,26 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
       }
       return m;
     };
-    Match match = match_from(prediction);
+    Match match = match_from(prediction, co);
     Rigid2 centre = prediction;
+    double angular_window_rad = co.angular_window_rad;
+    if (predicted.after_gap && config_.gap_search_margin >= 0.0) {
+      // The sensor may have turned any amount during the gap (gap_search_margin, config.hpp).
+      FastMatchOptions circle = co;
+      circle.angular_window_rad = std::numbers::pi;
+      circle.translation_cost = 0.0;
+      circle.rotation_cost = 0.0;
+      Match turned = match_from(prediction, circle);
+      if (turned.refined.score >= match.refined.score + config_.gap_search_margin) {
+        match = std::move(turned);
+        angular_window_rad = circle.angular_window_rad;
+        result.gap_turn = true;
+      }
+    }
     if (predicted.odometry_distrusted && config_.odometry_disagreement_match_both) {
       // Either may be right (a turn that ends between two scans leaves the extrapolation turning):
       // the better-scoring match decides.
-      Match other = match_from(predicted.odometry_pose);
+      Match other = match_from(predicted.odometry_pose, co);
       if (other.refined.score > match.refined.score) {
         match = std::move(other);
         centre = predicted.odometry_pose;
@@ -287,7 +303,7 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
       const double dt_jump = std::max(dt, 0.05);
       const Rigid2 jump = centre.inverse() * pose;
       if (jump.norm() > config_.max_speed_m_s * dt_jump + co.linear_window_m + 0.5 ||
-          std::abs(jump.theta) > config_.max_turn_rate_rad_s * dt_jump + co.angular_window_rad) {
+          std::abs(jump.theta) > config_.max_turn_rate_rad_s * dt_jump + angular_window_rad) {
         result.reject_reason = "huge_jump";
         return result;
       }

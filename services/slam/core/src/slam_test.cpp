@@ -422,6 +422,53 @@ TEST(Slam, FollowsTheOdometryOutOfAFirstSubmapOfOneScan) {
   EXPECT_GT(never, 0.5) << "young: " << young;
 }
 
+// A scan after a 3 s gap in the data, without odometry, for which the sensor (a 180 deg scanner,
+// as in ACES) turned 70 deg on the spot during the gap: the search around the last pose reaches at
+// most correlative_angular_window_max_rad (40 deg) and its rotation cost is already 0.2 there; the
+// full-circle search after a gap (gap_search_margin) finds the turn.
+double turn_during_a_gap(double margin, std::uint64_t* gap_turns) {
+  SlamConfig config;
+  config.gap_search_margin = margin;
+  Slam slam(config);
+  static const auto world = test::make_room();
+  std::mt19937 rng(1);
+  test::ScanOptions o;
+  o.beams = 181;
+  o.fov_rad = std::numbers::pi;
+  const Eigen::Vector2d at(-4.0, -1.0);
+  std::int64_t t = 1'000'000'000;
+  // Turning on the spot 3 deg a scan before the gap, as ACES does: the map has seen 240 deg around.
+  for (int i = 0; i <= 20; ++i, t += 100'000'000) {
+    const double yaw = (60.0 - 3.0 * i) * std::numbers::pi / 180.0;
+    EXPECT_TRUE(slam.add_scan(test::make_scan(world, {at.x(), at.y(), yaw}, t, o, rng)).accepted);
+  }
+  const double turn = -70.0 * std::numbers::pi / 180.0;
+  t += 3'000'000'000;
+  ScanResult r = slam.add_scan(test::make_scan(world, {at.x(), at.y(), turn}, t, o, rng));
+  EXPECT_TRUE(r.accepted);
+  // A few more scans at the turned pose: the error stays.
+  for (int i = 0; i < 5; ++i) {
+    t += 100'000'000;
+    r = slam.add_scan(test::make_scan(world, {at.x(), at.y(), turn}, t, o, rng));
+    EXPECT_TRUE(r.accepted);
+  }
+  *gap_turns = slam.counters().gap_turns;
+  // The SLAM's frame is the first scan's pose (turned 60 deg).
+  return std::abs(wrap_pi(r.pose.theta - (turn - 60.0 * std::numbers::pi / 180.0))) + r.pose.translation().norm();
+}
+
+TEST(Slam, FindsATurnMadeDuringAGapInTheData) {
+  std::uint64_t turns = 0;
+  const double found = turn_during_a_gap(SlamConfig{}.gap_search_margin, &turns);
+  EXPECT_LT(found, 0.05);  // measured 0.029
+  EXPECT_EQ(turns, 1u);
+  const double missed = turn_during_a_gap(-1.0, &turns);
+  EXPECT_GT(missed, 0.3);  // measured 1.21: the scan matched 1.2 rad off
+  EXPECT_EQ(turns, 0u);
+  std::printf("turn of 70 deg in a 3 s gap: error with the full-circle search %.4f, without %.4f (rad + m)\n", found,
+              missed);
+}
+
 // Proven odometry bounds the rotation search: after 80 scans standing still with odometry that says
 // so, a scan turned 0.3 rad while the odometry says it did not is matched within the bound of the
 // odometry's rotation; with the bound off it follows the scan.

@@ -78,6 +78,13 @@ struct SlamConfig {
   double correlative_min_angular_step_rad = 0.0044;  // 0.25 deg: the refinement does the rest
   double correlative_translation_cost = 1.0;  // score *= exp(-(cost_t * |dt| + cost_r * |dtheta|)^2)
   double correlative_rotation_cost = 1.0;
+  // After a gap in the data (over velocity_max_gap_s, no extrapolation) without odometry, the
+  // sensor may have turned any amount. The scan is also searched over the full circle, without the
+  // prior's costs (the prediction is only the last pose), and that match is taken when it scores at
+  // least gap_search_margin more than the one around the last pose (negative: off). ACES without
+  // odometry turns -70 deg in a 3 s gap at 613 s; the search around the last pose (at most 40 deg,
+  // its cost already 0.2 at 70 deg) matched it at +1.6 deg and the log diverged (README round 15).
+  double gap_search_margin = 0.05;
   int local_branch_depth = 5;          // branch-and-bound grids of the local search
   int local_matcher_rebuild_nodes = 4;  // rebuilt after this many insertions into the target
   // The local search scores max(p - floor, 0) per point (0.1 = kMinProbability: the mean probability,

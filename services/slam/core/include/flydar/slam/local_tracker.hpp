@@ -36,6 +36,7 @@ struct LocalResult {
   // extrapolation (odometry_disagreement_match_both): the odometry's match is taken and used.
   bool odometry_vindicated = false;
   bool odometry_proven = false;      // predicted from odometry proven good (odometry_trust_*)
+  bool gap_turn = false;  // after a gap in the data: the full-circle match was taken (gap_search_margin)
   Rigid2 local_pose;
   double score = 0.0;         // mean probability of the matched points (0 before the first submap)
   // For per-scan traces: the predicted pose (local frame), the search's linear window, and whether
@@ -66,6 +67,7 @@ class LocalTracker {
     bool trusted_odometry = false;
     bool odometry_distrusted = false;
     bool odometry_proven = false;
+    bool after_gap = false;  // no extrapolation across a gap in the data, and no odometry to trust
     Rigid2 odometry_pose;  // when odometry_distrusted: the pose the odometry predicts
   };
   // `timed_scan`: the scan has per-point times (velocity_median_scans applies only to scans without).
