@@ -384,7 +384,7 @@ TEST(Slam, ProvesOdometryWhoseRotationAgreesWithTheScans) {
 // Freiburg hospital's: one scan, a pause, then 0.2 m a scan with perfect odometry. The first
 // submap is that one scan; with its never-observed cells at 0.1 the scans are pulled back into it
 // and the match stays behind the odometry, with them neutral while it is young it follows.
-double corridor_start_error(int young_scans) {
+double corridor_start_error(int young_scans, double fill_m) {
   std::vector<test::Segment> world;
   world.push_back({{-2.0, -1.5}, {60.0, -1.5}});
   world.push_back({{-2.0, 1.5}, {60.0, 1.5}});
@@ -400,6 +400,7 @@ double corridor_start_error(int young_scans) {
   SlamConfig config;
   config.use_odometry = true;
   config.local_unknown_young_scans = young_scans;
+  config.surface_fill_max_gap_m = fill_m;
   Slam slam(config);
   std::int64_t t = 1'000'000'000;
   ScanResult last;
@@ -416,10 +417,20 @@ double corridor_start_error(int young_scans) {
 }
 
 TEST(Slam, FollowsTheOdometryOutOfAFirstSubmapOfOneScan) {
-  const double young = corridor_start_error(SlamConfig{}.local_unknown_young_scans);
-  const double never = corridor_start_error(0);
+  const SlamConfig defaults;
+  // Without the surface fill, the young rule alone decides it.
+  const double young = corridor_start_error(defaults.local_unknown_young_scans, 0.0);
+  const double never = corridor_start_error(0, 0.0);
   EXPECT_LT(young, 0.1) << "never-young: " << never;
   EXPECT_GT(never, 0.5) << "young: " << young;
+  // The surface fill (walls ahead held as walls, not cleared between the beams' spots) removes most
+  // of the same pull on its own (measured 0.073 m), and with both the start follows.
+  const double fill_only = corridor_start_error(0, defaults.surface_fill_max_gap_m);
+  const double both = corridor_start_error(defaults.local_unknown_young_scans, defaults.surface_fill_max_gap_m);
+  std::printf("corridor start, error after 24 scans: young rule %.3f, neither %.3f, fill only %.3f, both %.3f m\n",
+              young, never, fill_only, both);
+  EXPECT_LT(fill_only, 0.15);
+  EXPECT_LT(both, 0.1);
 }
 
 // A scan after a 3 s gap in the data, without odometry, for which the sensor (a 180 deg scanner,

@@ -15,8 +15,12 @@ struct SlamConfig {
   double voxel_m = 0.025;             // voxel filter of the inserted points
   // > 0: the submaps also get hits between consecutive returns on one straight surface at most
   // this far apart (fill_surfaces), so that a wall seen at a slant is held as a wall, not as the
-  // spots the beams laid (0: off).
-  double surface_fill_max_gap_m = 0.0;
+  // spots the beams laid (0: off). Without it the rays to the farther spots clear the wall cells
+  // between them, the wall ahead of a standing sensor holds only the cells its own beams hit, and a
+  // scan taken after driving off matches best where the sensor stood: ACES without odometry stalled
+  // at 1151 s for 9 m of corridor. 1.5 m (README round 15): every log in both modes gains or keeps
+  // its digits (Intel 0.0402 / 0.0257 -> 0.0288 / 0.0249, ACES 0.571 / 0.0389 -> 0.164 / 0.0372).
+  double surface_fill_max_gap_m = 1.5;
   double surface_fill_tolerance_m = 0.05;
   // > 0: local matching leaves out returns that see a straight surface at a steeper angle than
   // this (drop_grazing; 0: off).
