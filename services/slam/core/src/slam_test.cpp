@@ -435,8 +435,8 @@ TEST(Slam, FollowsTheOdometryOutOfAFirstSubmapOfOneScan) {
 
 // A scan after a 3 s gap in the data, without odometry, for which the sensor (a 180 deg scanner,
 // as in ACES) turned 70 deg on the spot during the gap: the search around the last pose reaches at
-// most correlative_angular_window_max_rad (40 deg) and its rotation cost is already 0.2 there; the
-// full-circle search after a gap (gap_search_margin) finds the turn.
+// most correlative_angular_window_max_rad (40 deg), and its rotation cost would weigh a 70 deg turn
+// by 0.2; the full-circle search after a gap (gap_search_margin) finds the turn.
 double turn_during_a_gap(double margin, std::uint64_t* gap_turns) {
   SlamConfig config;
   config.gap_search_margin = margin;
