@@ -33,6 +33,8 @@
 
 #include "flydar/carmen/reader.hpp"
 #include "flydar/common/cli.hpp"
+#include "flydar/common/frames.hpp"
+#include "flydar/common/time.hpp"
 #include "flydar/eval/slam/metrics.hpp"
 #include "flydar/slam/config.hpp"
 #include "flydar/slam/map_io.hpp"
@@ -167,15 +169,13 @@ void write_loop_closures(const std::string& path, const slam::PoseGraph& graph) 
   std::fprintf(out,
                "node_stamp_s,node,submap,submap_first_stamp_s,submap_last_stamp_s,wide,score,residual_x_m,"
                "residual_y_m,residual_theta_deg,residual_m\n");
-  const auto stamp_s = [&](int node) {
-    return static_cast<double>(graph.nodes()[static_cast<std::size_t>(node)].stamp_ns) * 1e-9;
-  };
+  const auto stamp_s = [&](int node) { return ns_to_s(graph.nodes()[static_cast<std::size_t>(node)].stamp_ns); };
   for (const auto& loop : graph.loop_closures()) {
     const auto& submap_nodes = graph.submaps()[static_cast<std::size_t>(loop.submap)].nodes;
     const slam::Rigid2 r = graph.loop_residual(loop);
     std::fprintf(out, "%.6f,%d,%d,%.6f,%.6f,%d,%.4f,%.4f,%.4f,%.3f,%.4f\n", stamp_s(loop.node), loop.node, loop.submap,
                  stamp_s(submap_nodes.front()), stamp_s(submap_nodes.back()), loop.wide ? 1 : 0, loop.score, r.x, r.y,
-                 r.theta * 180.0 / std::numbers::pi, r.norm());
+                 rad_to_deg(r.theta), r.norm());
   }
   if (std::fclose(out) != 0) throw std::runtime_error("cannot write '" + path + "'");
 }
