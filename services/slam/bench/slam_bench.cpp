@@ -200,6 +200,7 @@ void run_child(const Dataset& d, const std::string& dir, bool odometry, const sl
     << " submaps " << r.counters.submaps << " loops " << r.counters.loop_closures << " searches "
     << r.counters.loop_searches << " odom_distrusted " << r.counters.odometry_distrusted << " odom_proven " << r.counters.odometry_proven << " odom_vindicated " << r.counters.odometry_vindicated
     << " gap_turns " << r.counters.gap_turns
+    << " low_score " << r.counters.low_score_scans
     << " matcher_builds " << s.graph().stats().matcher_builds << " wide_searches " << s.graph().stats().wide_loop_searches << " wide_candidates "
     << s.graph().stats().wide_loop_candidates << " wide_closures " << s.graph().stats().wide_loop_closures << " graph_mb "
     << static_cast<double>(s.memory_bytes()) / (1024.0 * 1024.0) << "\n";

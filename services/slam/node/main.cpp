@@ -78,6 +78,9 @@ int main(int argc, char** argv) {
     if (c.gap_turns)
       spdlog::info("{} scans after a gap in the data matched by the full-circle search (the sensor turned during the gap)",
                    c.gap_turns);
+    if (c.low_score_scans)
+      spdlog::info("{} scans matched far worse than the scans before them kept out of the map (node_min_score_ratio)",
+                   c.low_score_scans);
     if (!trajectory_out.empty()) {
       slam::write_tum(trajectory_out, result.trajectory);
       spdlog::info("trajectory: {} ({} poses)", trajectory_out, result.trajectory.size());

@@ -48,6 +48,8 @@ void load_slam_config(ConfigMap& m, SlamConfig& c) {
       .get("correlative_translation_cost", c.correlative_translation_cost, 0.0, 1e3)
       .get("correlative_rotation_cost", c.correlative_rotation_cost, 0.0, 1e3)
       .get("gap_search_margin", c.gap_search_margin, -1.0, 1.0)
+      .get("node_min_score_ratio", c.node_min_score_ratio, 0.0, 1.0)
+      .get("node_score_window", c.node_score_window, 2, 100000)
       .get("local_branch_depth", c.local_branch_depth, 1, 12)
       .get("local_matcher_rebuild_nodes", c.local_matcher_rebuild_nodes, 1, 100000)
       .get("local_score_floor", c.local_score_floor, 0.1, 0.85)

@@ -185,6 +185,15 @@ bool LocalTracker::odometry_proven() const {
   return *mid < config_.odometry_trust_rotation_rad;
 }
 
+bool LocalTracker::score_is_poor(double score) const {
+  if (config_.node_min_score_ratio <= 0.0) return false;
+  if (recent_scores_.size() < static_cast<std::size_t>(std::max(config_.node_score_window / 2, 1))) return false;
+  std::vector<double> sorted(recent_scores_.begin(), recent_scores_.end());
+  const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), middle, sorted.end());
+  return score < config_.node_min_score_ratio * *middle;
+}
+
 bool LocalTracker::motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const {
   if (!have_node_) return true;
   if (ns_to_s(stamp_ns - node_stamp_ns_) > config_.motion_max_time_s) return true;
@@ -221,7 +230,9 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
     return adaptive_voxel_filter(d.returns, config_.match_points_min, static_cast<float>(config_.match_voxel_max_m));
   };
   bool vindicated = false;
+  bool scored = false;  // matched against a submap (the first scan of a log has none)
   if (const Submap* target = submaps_.target()) {
+    scored = true;
     const PointCloud points = match_points(*scan);
     // Scans with odometry leave the normals and the floor out: the odometry predicts the
     // translation along walls (with `surface_normals_with_odometry` only while it is proven, where
@@ -330,7 +341,17 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   last_odometry_ = odometry;
   have_pose_ = true;
 
+  // Judged against the scores before this one, then remembered (node_min_score_ratio, config.hpp).
+  const bool poorly_matched = scored && score_is_poor(result.score);
+  if (scored) {
+    recent_scores_.push_back(result.score);
+    while (recent_scores_.size() > static_cast<std::size_t>(config_.node_score_window)) recent_scores_.pop_front();
+  }
   if (!motion_filter_passes(stamp_ns, pose)) return result;
+  if (poorly_matched) {
+    result.low_score = true;
+    return result;
+  }
   have_node_ = true;
   node_stamp_ns_ = stamp_ns;
   node_pose_ = pose;

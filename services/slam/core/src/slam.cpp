@@ -66,6 +66,7 @@ ScanResult Slam::add_scan(const Scan& scan) {
   if (local.odometry_proven) ++counters_.odometry_proven;
   if (local.odometry_vindicated) ++counters_.odometry_vindicated;
   if (local.gap_turn) ++counters_.gap_turns;
+  if (local.low_score) ++counters_.low_score_scans;
   if (local.odometry_distrusted) {
     ++counters_.odometry_distrusted;
     odometry.reset();  // no odometry constraint across it in the graph

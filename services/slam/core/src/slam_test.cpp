@@ -480,6 +480,58 @@ TEST(Slam, FindsATurnMadeDuringAGapInTheData) {
               missed);
 }
 
+// A drive along the room's lower wall, 0.1 m a scan, in which one scan (the 40th) is garbled: it
+// is the room seen turned 86 deg, beyond the matcher's angular window, as a scan logged with the
+// wrong stamp or taken mid-spin would be. Returns the map's cells that the run marks occupied but
+// lie farther than 0.25 m from every wall of the room (phantom walls), and the counters.
+std::pair<int, SlamCounters> phantom_cells_after_a_garbled_scan(double node_min_score_ratio) {
+  SlamConfig config;
+  config.node_min_score_ratio = node_min_score_ratio;
+  Slam slam(config);
+  const auto world = test::make_room();
+  std::mt19937 rng(3);
+  test::ScanOptions o;
+  o.noise_m = 0.01;
+  const Rigid2 origin{-6.0, -3.0, 0.0};
+  std::int64_t t = 1'000'000'000;
+  for (int i = 0; i < 70; ++i, t += 172'000'000) {
+    const Rigid2 pose{origin.x + 0.1 * i, origin.y, 0.0};
+    const Rigid2 seen = i == 40 ? Rigid2{pose.x, pose.y, 1.5} : pose;
+    EXPECT_TRUE(slam.add_scan(test::make_scan(world, seen, t, o, rng)).accepted);
+  }
+  slam.finish();
+  const OccupancyMap map = slam.map();
+  const auto distance_to_walls = [&](const Eigen::Vector2d& p) {
+    double best = 1e9;
+    for (const auto& seg : world) {
+      const Eigen::Vector2d e = seg.b - seg.a;
+      const double u = std::clamp((p - seg.a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (seg.a + u * e - p).norm());
+    }
+    return best;
+  };
+  int phantom = 0;
+  for (int y = 0; y < map.height; ++y) {
+    for (int x = 0; x < map.width; ++x) {
+      if (map.data[static_cast<std::size_t>(y) * map.width + x] < 55) continue;
+      const Eigen::Vector2d in_map(map.origin_x_m + (x + 0.5) * map.resolution_m,
+                                   map.origin_y_m + (y + 0.5) * map.resolution_m);
+      if (distance_to_walls(origin * in_map) > 0.25) ++phantom;
+    }
+  }
+  return {phantom, slam.counters()};
+}
+
+TEST(Slam, KeepsAPoorlyMatchedScanOutOfTheMap) {
+  const auto [kept_out, with_rule] = phantom_cells_after_a_garbled_scan(SlamConfig{}.node_min_score_ratio);
+  const auto [mapped, without_rule] = phantom_cells_after_a_garbled_scan(0.0);
+  EXPECT_EQ(with_rule.low_score_scans, 1u);
+  EXPECT_EQ(without_rule.low_score_scans, 0u);
+  EXPECT_LE(kept_out, 2);  // measured 0
+  EXPECT_GE(mapped, 10);   // measured 16: the garbled scan's walls, turned 86 deg
+  std::printf("a garbled scan: %d phantom occupied cells with the low-score rule, %d without\n", kept_out, mapped);
+}
+
 // Proven odometry bounds the rotation search: after 80 scans standing still with odometry that says
 // so, a scan turned 0.3 rad while the odometry says it did not is matched within the bound of the
 // odometry's rotation; with the bound off it follows the scan.

@@ -89,6 +89,15 @@ struct SlamConfig {
   // odometry turns -70 deg in a 3 s gap at 613 s; the search around the last pose (at most 40 deg,
   // its cost already 0.2 at 70 deg) matched it at +1.6 deg and the log diverged (README round 15).
   double gap_search_margin = 0.05;
+  // A scan matched far worse than the scans before it (score under node_min_score_ratio x the
+  // median of the last node_score_window scores, once at least half that many are known) keeps its
+  // pose in the trajectory but does not become a node: it is not inserted into the submaps and not
+  // searched for loops, so one poor match (a burst of scans logged out of order, a scan taken
+  // mid-turn) does not smear the map the next scans match against. 0: off. Round 16: Intel
+  // 0.0288 / 0.0249 -> 0.0280 / 0.0237 m (without / with odometry), the other logs the same
+  // digits; 0.5 also gained on Intel but diverged the hospital under one of its perturbations.
+  double node_min_score_ratio = 0.4;
+  int node_score_window = 20;
   int local_branch_depth = 5;          // branch-and-bound grids of the local search
   int local_matcher_rebuild_nodes = 4;  // rebuilt after this many insertions into the target
   // The local search scores max(p - floor, 0) per point (0.1 = kMinProbability: the mean probability,

@@ -37,6 +37,7 @@ struct LocalResult {
   bool odometry_vindicated = false;
   bool odometry_proven = false;      // predicted from odometry proven good (odometry_trust_*)
   bool gap_turn = false;  // after a gap in the data: the full-circle match was taken (gap_search_margin)
+  bool low_score = false;  // matched far worse than the scans before it: no node (node_min_score_ratio)
   Rigid2 local_pose;
   double score = 0.0;         // mean probability of the matched points (0 before the first submap)
   // For per-scan traces: the predicted pose (local frame), the search's linear window, and whether
@@ -79,6 +80,8 @@ class LocalTracker {
   // Poses of the history used for the velocity: the first index, nullopt when there is none.
   // `scans`: how many scan-to-scan motions the window spans at most.
   std::optional<std::size_t> velocity_window(std::int64_t stamp_ns, int scans) const;
+  // The match scored under node_min_score_ratio x the median of recent_scores_ (config.hpp).
+  bool score_is_poor(double score) const;
   bool motion_filter_passes(std::int64_t stamp_ns, const Rigid2& pose) const;
   // The odometry's rotation has agreed with the matches lately (odometry_trust_*, config.hpp).
   bool odometry_proven() const;
@@ -92,6 +95,7 @@ class LocalTracker {
   std::int64_t last_stamp_ns_ = 0;
   Rigid2 last_pose_;
   std::optional<Rigid2> last_odometry_;
+  std::deque<double> recent_scores_;  // the last node_score_window match scores
   std::deque<double> odometry_rotation_errors_;  // |odometry rotation - matched rotation| per scan
   std::deque<std::pair<std::int64_t, Rigid2>> history_;  // last max(velocity_scans, velocity_median_scans) + 1 poses
   bool have_node_ = false;

@@ -59,6 +59,7 @@ struct SlamCounters {
   std::uint64_t odometry_vindicated = 0;  // disagreeing, but its match scored higher: used
   std::uint64_t odometry_proven = 0;      // scans predicted from odometry proven good (stronger prior)
   std::uint64_t gap_turns = 0;  // scans after a gap matched by the full-circle search (gap_search_margin)
+  std::uint64_t low_score_scans = 0;  // matched far worse than the scans before: no node (node_min_score_ratio)
   std::uint64_t nodes = 0;
   std::uint64_t submaps = 0;
   std::uint64_t loop_searches = 0;
