@@ -69,6 +69,7 @@ void load_slam_config(ConfigMap& m, SlamConfig& c) {
       .get("refine_free_direction_floor", c.refine_free_direction_floor, 0.0, 1.0)
       .get("max_speed_m_s", c.max_speed_m_s, 0.01, 1e4)
       .get("max_turn_rate_rad_s", c.max_turn_rate_rad_s, 0.01, 1e4)
+      .get("odometry_jump_min_m", c.odometry_jump_min_m, 0.0, 1e4)
       .get("branch_depth", c.branch_depth, 1, 12)
       .get("loop_max_distance_m", c.loop_max_distance_m, 0.0, 1e4)
       .get("loop_linear_window_m", c.loop_linear_window_m, 0.0, 1e3)

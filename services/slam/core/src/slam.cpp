@@ -33,7 +33,9 @@ std::optional<Rigid2> Slam::checked_odometry(const Scan& scan) {
   if (last_odometry_) {
     const double dt = std::max(ns_to_s(scan.stamp_ns - last_odometry_stamp_ns_), 0.05);
     const Rigid2 d = last_odometry_->inverse() * *scan.odometry;
-    if (d.norm() > config_.max_speed_m_s * dt || std::abs(d.theta) > config_.max_turn_rate_rad_s * dt) {
+    const bool jump = (d.norm() > config_.max_speed_m_s * dt && d.norm() >= config_.odometry_jump_min_m) ||
+                      std::abs(d.theta) > config_.max_turn_rate_rad_s * dt;
+    if (jump) {
       ++counters_.odometry_ignored;  // a jump: restart odometry deltas from here
       last_odometry_ = scan.odometry;
       last_odometry_stamp_ns_ = scan.stamp_ns;

@@ -289,6 +289,47 @@ TEST(Slam, IgnoresJumpingOdometry) {
   EXPECT_EQ(slam.counters().odometry_ignored, 2u);
 }
 
+// A drive along the room's lower wall with odometry, 0.1 m a scan, in which one scan is logged
+// late: stamped 10 ms after the scan at x = 2.0 m, but taken at x = 1.2 m, where its odometry
+// says it was (Intel's bursts). The odometry's step back, 0.8 m in 10 ms, is only a jump by the
+// stamps. Returns the error (m) of that scan's pose and the largest error of the scans after it.
+std::pair<double, double> scan_logged_late(double odometry_jump_min_m) {
+  SlamConfig config;
+  config.use_odometry = true;
+  config.odometry_jump_min_m = odometry_jump_min_m;
+  Slam slam(config);
+  const auto world = test::make_room();
+  std::mt19937 rng(5);
+  test::ScanOptions o;
+  o.noise_m = 0.01;
+  const Rigid2 origin{-6.0, -3.0, 0.0};
+  const auto add = [&](double along, std::int64_t t) {
+    const Rigid2 pose{origin.x + along, origin.y, 0.0};
+    Scan s = test::make_scan(world, pose, t, o, rng);
+    s.odometry = Rigid2{along, 0.0, 0.0};
+    const ScanResult r = slam.add_scan(s);
+    EXPECT_TRUE(r.accepted) << r.reject_reason;
+    return std::abs(r.pose.x - along) + std::abs(r.pose.y);
+  };
+  std::int64_t t = 1'000'000'000;
+  for (int i = 0; i <= 20; ++i, t += 172'000'000) add(0.1 * i, t);
+  const double late = add(1.2, t - 172'000'000 + 10'000'000);
+  double after = 0.0;
+  for (int i = 21; i <= 40; ++i, t += 172'000'000) after = std::max(after, add(0.1 * i, t));
+  return {late, after};
+}
+
+TEST(Slam, FollowsTheOdometryOfAScanLoggedLate) {
+  const auto [late, after] = scan_logged_late(SlamConfig{}.odometry_jump_min_m);
+  EXPECT_LT(late, 0.05);
+  EXPECT_LT(after, 0.05);
+  const auto [late_by_stamps, after_by_stamps] = scan_logged_late(0.0);
+  EXPECT_GT(late_by_stamps, 0.3);
+  std::printf("a scan logged late, 0.8 m back: error %.3f m (next scans %.3f) with odometry_jump_min_m, %.3f (%.3f) "
+              "by the stamps alone\n",
+              late, after, late_by_stamps, after_by_stamps);
+}
+
 TEST(Slam, DistrustsOdometryThatDisagreesWithTheMotionSoFar) {
   // A plausible-speed jump (0.8 m in 0.2 s, as MIT CSAIL's odometry has) while the scans say the
   // sensor stands still: the scan is matched around the extrapolation, not the odometry.

@@ -165,6 +165,13 @@ struct SlamConfig {
   double odometry_proven_angular_window_rad = 0.1;  // 5.7 deg
   double max_speed_m_s = 10.0;        // a match implying more is a "huge jump": rejected and counted
   double max_turn_rate_rad_s = 20.0;
+  // An odometry step is a jump (ignored, counted in odometry_ignored) when it implies more than
+  // max_speed_m_s / max_turn_rate_rad_s over the scans' stamps, and is at least this long: a log's
+  // stamps can be wrong where its odometry is not. Intel logs bursts of scans stamped within 0.1 s
+  // that were taken over seconds, out of order (2651 s: the odometry steps 0.86 m back in 18 ms);
+  // the odometry's pose is where they were taken. Round 16: Intel with odometry 0.0237 -> 0.0230 m,
+  // the other logs the same digits (1.0 and 2.0 m: the same digits). 0: the speed alone decides.
+  double odometry_jump_min_m = 1.0;
 
   // ---- loop closure
   int branch_depth = 7;
