@@ -162,20 +162,22 @@ eval::slam::RelationMetric odometry_alone(const std::string& log, const std::str
 }
 
 // With --trace-out: one line per loop closure, after the final optimisation (PoseGraph::loop_residual:
-// where the closure puts its node, in the frame of the node's final estimate).
+// where the closure puts its node, in the frame of the node's final estimate); `dropped`: by the
+// pruning after the final optimisation (loop_prune_residual_m), the residual then against the
+// graph solved without it.
 void write_loop_closures(const std::string& path, const slam::PoseGraph& graph) {
   std::FILE* out = std::fopen(path.c_str(), "w");
   if (!out) throw std::runtime_error("cannot write '" + path + "'");
   std::fprintf(out,
                "node_stamp_s,node,submap,submap_first_stamp_s,submap_last_stamp_s,wide,score,residual_x_m,"
-               "residual_y_m,residual_theta_deg,residual_m\n");
+               "residual_y_m,residual_theta_deg,residual_m,dropped\n");
   const auto stamp_s = [&](int node) { return ns_to_s(graph.nodes()[static_cast<std::size_t>(node)].stamp_ns); };
   for (const auto& loop : graph.loop_closures()) {
     const auto& submap_nodes = graph.submaps()[static_cast<std::size_t>(loop.submap)].nodes;
     const slam::Rigid2 r = graph.loop_residual(loop);
-    std::fprintf(out, "%.6f,%d,%d,%.6f,%.6f,%d,%.4f,%.4f,%.4f,%.3f,%.4f\n", stamp_s(loop.node), loop.node, loop.submap,
-                 stamp_s(submap_nodes.front()), stamp_s(submap_nodes.back()), loop.wide ? 1 : 0, loop.score, r.x, r.y,
-                 rad_to_deg(r.theta), r.norm());
+    std::fprintf(out, "%.6f,%d,%d,%.6f,%.6f,%d,%.4f,%.4f,%.4f,%.3f,%.4f,%d\n", stamp_s(loop.node), loop.node,
+                 loop.submap, stamp_s(submap_nodes.front()), stamp_s(submap_nodes.back()), loop.wide ? 1 : 0, loop.score,
+                 r.x, r.y, rad_to_deg(r.theta), r.norm(), loop.dropped ? 1 : 0);
   }
   if (std::fclose(out) != 0) throw std::runtime_error("cannot write '" + path + "'");
 }
@@ -200,7 +202,7 @@ void run_child(const Dataset& d, const std::string& dir, bool odometry, const sl
     << " submaps " << r.counters.submaps << " loops " << r.counters.loop_closures << " searches "
     << r.counters.loop_searches << " odom_distrusted " << r.counters.odometry_distrusted << " odom_proven " << r.counters.odometry_proven << " odom_vindicated " << r.counters.odometry_vindicated
     << " gap_turns " << r.counters.gap_turns
-    << " low_score " << r.counters.low_score_scans
+    << " low_score " << r.counters.low_score_scans << " loops_dropped " << r.counters.loops_dropped
     << " matcher_builds " << s.graph().stats().matcher_builds << " wide_searches " << s.graph().stats().wide_loop_searches << " wide_candidates "
     << s.graph().stats().wide_loop_candidates << " wide_closures " << s.graph().stats().wide_loop_closures << " graph_mb "
     << static_cast<double>(s.memory_bytes()) / (1024.0 * 1024.0) << "\n";

@@ -75,6 +75,9 @@ int main(int argc, char** argv) {
       spdlog::info("odometry: proven at {} scans; disagreeing with the motion so far at {}, of which {} matched better "
                    "from the odometry's pose and used it",
                    c.odometry_proven, c.odometry_distrusted + c.odometry_vindicated, c.odometry_vindicated);
+    if (c.loops_dropped)
+      spdlog::info("{} loop closures dropped after the final optimisation (more than loop_prune_residual_m off)",
+                   c.loops_dropped);
     if (c.gap_turns)
       spdlog::info("{} scans after a gap in the data matched by the full-circle search (the sensor turned during the gap)",
                    c.gap_turns);

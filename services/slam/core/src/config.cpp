@@ -90,6 +90,7 @@ void load_slam_config(ConfigMap& m, SlamConfig& c) {
       .get("loop_sampling_ratio", c.loop_sampling_ratio, 0.0, 1.0)
       .get("loop_translation_weight", c.loop_translation_weight, 0.0, 1e12)
       .get("loop_rotation_weight", c.loop_rotation_weight, 0.0, 1e12)
+      .get("loop_prune_residual_m", c.loop_prune_residual_m, 0.0, 1e3)
       .get("loop_huber_scale", c.loop_huber_scale, 0.0, 1e12)
       .get("loop_matcher_cache_mb", c.loop_matcher_cache_mb, 0.0, 1e6)
       .get("optimize_every_n_nodes", c.optimize_every_n_nodes, 0, 1000000)

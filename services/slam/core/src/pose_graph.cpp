@@ -86,7 +86,7 @@ void PoseGraph::add_loop_constraint(int si, int node_index, const LoopMatch& mat
   c.rotation_weight = config_.loop_rotation_weight;
   c.huber_scale = config_.loop_huber_scale;
   constraints_.push_back(c);
-  loops_.push_back({node_index, si, wide, match.score, match.T_submap_node});
+  loops_.push_back({node_index, si, wide, match.score, match.T_submap_node, constraints_.size() - 1, false});
   ++stats_.loop_closures;
 }
 
@@ -281,6 +281,20 @@ int PoseGraph::add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optio
     optimize();
   }
   return index;
+}
+
+int PoseGraph::prune_loops(double max_m) {
+  int dropped = 0;
+  for (auto& loop : loops_) {
+    if (loop.dropped || loop_residual(loop).norm() <= max_m) continue;
+    RelativeConstraint& c = constraints_[loop.constraint];
+    c.translation_weight = 0.0;
+    c.rotation_weight = 0.0;
+    loop.dropped = true;
+    ++dropped;
+  }
+  stats_.loops_dropped += static_cast<std::uint64_t>(dropped);
+  return dropped;
 }
 
 void PoseGraph::optimize() {

@@ -105,7 +105,11 @@ ScanResult Slam::add_scan(const Scan& scan) {
 }
 
 void Slam::finish() {
-  if (!graph_.nodes().empty()) graph_.optimize();
+  if (graph_.nodes().empty()) return;
+  graph_.optimize();
+  // The closures the optimised graph outvoted are dropped, and the graph solved without them
+  // (loop_prune_residual_m, config.hpp).
+  if (config_.loop_prune_residual_m > 0.0 && graph_.prune_loops(config_.loop_prune_residual_m) > 0) graph_.optimize();
 }
 
 std::vector<TrajectoryPose> Slam::trajectory() const {
@@ -168,6 +172,7 @@ SlamCounters Slam::counters() const {
   c.loop_closures = graph_.stats().loop_closures;
   c.wide_loop_searches = graph_.stats().wide_loop_searches;
   c.wide_loop_closures = graph_.stats().wide_loop_closures;
+  c.loops_dropped = graph_.stats().loops_dropped;
   c.optimizations = graph_.stats().optimizations;
   return c;
 }

@@ -58,6 +58,7 @@ struct RoomOptions {
   bool moving = false;
   bool deskew = true;
   int velocity_median_scans = SlamConfig{}.velocity_median_scans;
+  double loop_prune_residual_m = SlamConfig{}.loop_prune_residual_m;
 };
 
 RoomRun run_room(const RoomOptions& options) {
@@ -75,6 +76,7 @@ RoomRun run_room(const RoomOptions& options) {
   config.loop_matcher_cache_mb = options.loop_matcher_cache_mb;
   config.deskew = options.deskew;
   config.velocity_median_scans = options.velocity_median_scans;
+  config.loop_prune_residual_m = options.loop_prune_residual_m;
   Slam slam(config);
   constexpr std::int64_t kPeriodNs = 172'000'000;  // 5.8 Hz
   std::int64_t t = 1'000'000'000;
@@ -141,8 +143,9 @@ TEST(Slam, RecordsEachLoopClosureWithItsResidualAfterTheOptimisation) {
     residual_m.push_back(run.loop_residuals[i].norm());
   }
   // Nearly all of the simulated room's closures are right, and the optimised graph agrees with them
-  // to the centimetre: the residual is each closure against its node's final estimate. (A wrong
-  // closure in the symmetric room, outvoted by the right ones, keeps a residual of metres.)
+  // to the centimetre: the residual is each closure against its node's final estimate (measured
+  // max 4 mm; a wrong closure the others outvoted would keep metres, and be dropped by
+  // loop_prune_residual_m).
   std::sort(residual_m.begin(), residual_m.end());
   const double median = residual_m[residual_m.size() / 2];
   const double p95 = residual_m[residual_m.size() * 95 / 100];
@@ -150,6 +153,38 @@ TEST(Slam, RecordsEachLoopClosureWithItsResidualAfterTheOptimisation) {
               residual_m.size(), median, p95, residual_m.back());
   EXPECT_LT(median, 0.005);
   EXPECT_LT(p95, 0.02);
+}
+
+// The closures that the final optimisation leaves more than loop_prune_residual_m off are dropped,
+// exactly those, and the graph is solved again without them. The simulated room's closures all
+// end within 5 mm (RecordsEachLoopClosure...), so the bound here is 2 mm, to drop some of them.
+TEST(Slam, DropsTheLoopClosuresTheOptimisedGraphOutvoted) {
+  const double max_m = 0.002;
+  RoomOptions prune;
+  prune.loop_prune_residual_m = max_m;
+  const RoomRun pruned = run_room(prune);
+  RoomOptions keep;
+  keep.loop_prune_residual_m = 0.0;
+  const RoomRun kept = run_room(keep);
+  ASSERT_EQ(pruned.loops.size(), kept.loops.size());
+  std::size_t dropped = 0;
+  for (std::size_t i = 0; i < kept.loops.size(); ++i) {
+    EXPECT_FALSE(kept.loops[i].dropped);
+    // The first final optimisation is the same in both runs: its residuals decide.
+    EXPECT_EQ(pruned.loops[i].dropped, kept.loop_residuals[i].norm() > max_m) << i;
+    dropped += pruned.loops[i].dropped;
+  }
+  EXPECT_GE(dropped, 1u);
+  EXPECT_EQ(pruned.counters.loops_dropped, dropped);
+  EXPECT_EQ(kept.counters.loops_dropped, 0u);
+  EXPECT_LT(dropped, kept.loops.size());
+  EXPECT_EQ(pruned.counters.optimizations, kept.counters.optimizations + 1);
+  const auto [rms_pruned, worst_pruned] = position_error(pruned);
+  const auto [rms_kept, worst_kept] = position_error(kept);
+  EXPECT_LE(rms_pruned, rms_kept + 0.002);
+  std::printf("simulated room: %zu of %zu closures dropped; position RMS %.4f m (max %.4f) against %.4f (%.4f) with "
+              "every closure\n",
+              dropped, kept.loops.size(), rms_pruned, worst_pruned, rms_kept, worst_kept);
 }
 
 TEST(Slam, MapTooLargeForMapMaxCellsIsDrawnCoarser) {

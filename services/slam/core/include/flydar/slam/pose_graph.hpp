@@ -78,6 +78,7 @@ struct PoseGraphStats {
   std::uint64_t wide_loop_searches = 0;    // loop_wide_*: wide searches,
   std::uint64_t wide_loop_candidates = 0;  // matches found by them,
   std::uint64_t wide_loop_closures = 0;    // and confirmed (also counted in loop_closures)
+  std::uint64_t loops_dropped = 0;         // loop closures dropped by prune_loops
 };
 
 // One loop closure: node `node` matched in finished submap `submap` at T_submap_node (refined),
@@ -89,6 +90,8 @@ struct LoopClosureRecord {
   bool wide = false;
   double score = 0.0;
   Rigid2 T_submap_node;
+  std::size_t constraint = 0;  // its index among the graph's constraints
+  bool dropped = false;        // by prune_loops: no longer part of the graph
 };
 
 class PoseGraph {
@@ -98,6 +101,9 @@ class PoseGraph {
   int add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optional<Rigid2>& odometry, bool* loop_closed);
   // Optimises the whole graph now.
   void optimize();
+  // Drops the loop closures whose residual (loop_residual) is longer than `max_m` from the graph
+  // (loop_prune_residual_m, config.hpp); returns how many. Call optimize() afterwards.
+  int prune_loops(double max_m);
 
   const std::vector<GraphNode>& nodes() const { return nodes_; }
   const std::vector<GraphSubmap>& submaps() const { return submaps_; }

@@ -66,6 +66,7 @@ struct SlamCounters {
   std::uint64_t loop_closures = 0;
   std::uint64_t wide_loop_searches = 0;  // across long loops (loop_wide_*); their closures are in
   std::uint64_t wide_loop_closures = 0;  // loop_closures too
+  std::uint64_t loops_dropped = 0;  // loop closures dropped after the final optimisation (loop_prune_residual_m)
   std::uint64_t optimizations = 0;
 };
 
@@ -73,7 +74,8 @@ class Slam {
  public:
   explicit Slam(const SlamConfig& config = {});
   ScanResult add_scan(const Scan& scan);
-  // Final optimisation of the pose graph.
+  // Final optimisation of the pose graph; then the loop closures it outvoted are dropped and it is
+  // solved again (loop_prune_residual_m).
   void finish();
   std::vector<TrajectoryPose> trajectory() const;
   // Occupancy map of every node at its optimised pose.
