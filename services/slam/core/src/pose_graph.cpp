@@ -286,7 +286,9 @@ int PoseGraph::add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optio
 int PoseGraph::prune_loops(double max_m) {
   int dropped = 0;
   for (auto& loop : loops_) {
-    if (loop.dropped || loop_residual(loop).norm() <= max_m) continue;
+    // Closures across long loops stay: several agreeing matches confirmed them (loop_wide_agree),
+    // and right after a long loop the graph can still be metres from them.
+    if (loop.dropped || loop.wide || loop_residual(loop).norm() <= max_m) continue;
     RelativeConstraint& c = constraints_[loop.constraint];
     c.translation_weight = 0.0;
     c.rotation_weight = 0.0;

@@ -217,13 +217,15 @@ struct SlamConfig {
   // After the final optimisation (Slam::finish), the loop closures whose residual (where the closure
   // puts its node, against the node's estimate; PoseGraph::loop_residual) exceeds this are dropped
   // and the graph is solved again (0: keep every closure). The Huber loss bounds a wrong closure's
-  // pull but does not remove it, and Intel's wrong closures come in clusters: with odometry 12% of
-  // its closures end more than 0.5 m off, and at 1692 s three of them, 1.2-3.0 m off, bent a turn
-  // whose scan-to-scan matches were right. Round 16: Intel 0.0280 / 0.0230 -> 0.0242 / 0.0198 m
-  // (without / with odometry), fr079 0.0425 / 0.0432 -> 0.0421 / 0.0427, ACES with odometry
-  // 0.0372 -> 0.0369, MIT CSAIL and the hospital with odometry the same; 1.0 m: nearly the same
-  // digits, 0.3 m: Intel without odometry 0.0250. Only the final trajectory and map gain: the
-  // poses published while running come from the graph before.
+  // pull but keeps it, and Intel's wrong closures come in clusters: at 1692 s three of them,
+  // 1.2-3.0 m off, bent a turn whose scan-to-scan matches were right. Closures of the wide search
+  // stay: several agreeing matches confirmed them, and after a long loop the graph can still be
+  // metres from them (dropping them too diverged the hospital with local_unknown_young_scans 15:
+  // 0.127 -> 4.09 m). Round 16: Intel 0.0280 / 0.0230 -> 0.0242 / 0.0198 m (without / with
+  // odometry), fr079 0.0425 / 0.0432 -> 0.0421 / 0.0427, ACES 0.164 / 0.0372 -> 0.175 / 0.0369,
+  // MIT CSAIL and the hospital with odometry the same; 1.0 m nearly the same digits, 0.3 m Intel
+  // without odometry 0.0250. Only the final trajectory and map gain: the poses published while
+  // running come from the graph before.
   double loop_prune_residual_m = 0.5;
   // Finished submaps keep their grids compressed. A loop-closure search decompresses the grid
   // (2 bytes a cell) and builds its branch-and-bound grids (7 levels of one byte a cell); both are

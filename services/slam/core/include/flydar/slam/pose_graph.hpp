@@ -101,8 +101,9 @@ class PoseGraph {
   int add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optional<Rigid2>& odometry, bool* loop_closed);
   // Optimises the whole graph now.
   void optimize();
-  // Drops the loop closures whose residual (loop_residual) is longer than `max_m` from the graph
-  // (loop_prune_residual_m, config.hpp); returns how many. Call optimize() afterwards.
+  // Drops the loop closures whose residual (loop_residual) is longer than `max_m` from the graph,
+  // except those of the wide search (loop_prune_residual_m, config.hpp); returns how many. Call
+  // optimize() afterwards.
   int prune_loops(double max_m);
 
   const std::vector<GraphNode>& nodes() const { return nodes_; }
