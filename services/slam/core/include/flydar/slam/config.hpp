@@ -115,7 +115,12 @@ struct SlamConfig {
   // start of a log has such a target: the target is the older of two active submaps, which has
   // scans_per_submap scans once the second one starts. The hospital's whole log is sensitive to
   // the count (5 / 10: 0.138 / 0.145 m; 20 / 30: 7.95 / 1.65, its large loop lost; README round 13).
-  int local_unknown_young_scans = 10;
+  // Round 16, with the closures' drop (loop_prune_residual_m): 10 -> 15. Intel without odometry
+  // 0.0242 -> 0.0204 m (under Cartographer's 0.0229; 5: 0.0308), ACES without 0.175 -> 0.158, the
+  // hospital with odometry 0.1333 -> 0.1267 (20: 0.1302, no longer diverging); with odometry Intel
+  // 0.0198 -> 0.0218, MIT CSAIL 0.0275 -> 0.0290, ACES 0.0369 -> 0.0372, all still under
+  // Cartographer's; under perturbations (README round 16) every one stays.
+  int local_unknown_young_scans = 15;
   double refine_occupied_weight = 1.0;
   double refine_translation_weight = 1.0;   // pull towards the predicted translation
   double refine_rotation_weight = 1.0;      // pull towards the correlative angle
