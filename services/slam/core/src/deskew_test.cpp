@@ -17,15 +17,7 @@
 namespace flydar::slam {
 namespace {
 
-double wall_distance_m(const std::vector<test::Segment>& world, const Eigen::Vector2d& p) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& s : world) {
-    const Eigen::Vector2d e = s.b - s.a;
-    const double u = std::clamp((p - s.a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (s.a + u * e - p).norm());
-  }
-  return best;
-}
+using test::wall_distance_m;
 
 TEST(Deskew, TwistMotionAndTwistBetweenAreInverse) {
   const Rigid2 from{1.0, -2.0, 0.7};

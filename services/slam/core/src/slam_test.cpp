@@ -577,22 +577,13 @@ std::pair<int, SlamCounters> phantom_cells_after_a_garbled_scan(double node_min_
   }
   slam.finish();
   const OccupancyMap map = slam.map();
-  const auto distance_to_walls = [&](const Eigen::Vector2d& p) {
-    double best = 1e9;
-    for (const auto& seg : world) {
-      const Eigen::Vector2d e = seg.b - seg.a;
-      const double u = std::clamp((p - seg.a).dot(e) / e.squaredNorm(), 0.0, 1.0);
-      best = std::min(best, (seg.a + u * e - p).norm());
-    }
-    return best;
-  };
   int phantom = 0;
   for (int y = 0; y < map.height; ++y) {
     for (int x = 0; x < map.width; ++x) {
       if (map.data[static_cast<std::size_t>(y) * map.width + x] < 55) continue;
       const Eigen::Vector2d in_map(map.origin_x_m + (x + 0.5) * map.resolution_m,
                                    map.origin_y_m + (y + 0.5) * map.resolution_m);
-      if (distance_to_walls(origin * in_map) > 0.25) ++phantom;
+      if (test::wall_distance_m(world, origin * in_map) > 0.25) ++phantom;
     }
   }
   return {phantom, slam.counters()};
@@ -607,7 +598,7 @@ TEST(Slam, KeepsAPoorlyMatchedScanOutOfTheMap) {
   EXPECT_LE(with_rule.low_score_scans, 2u);
   EXPECT_EQ(without_rule.low_score_scans, 0u);
   EXPECT_LE(kept_out, 2);  // measured 0
-  EXPECT_GE(mapped, 10);   // measured 16: the garbled scan's walls, turned 86 deg
+  EXPECT_GE(mapped, 10);   // measured 17: the garbled scan's walls, turned 86 deg
   std::printf("a garbled scan: %d phantom occupied cells with the low-score rule, %d without\n", kept_out, mapped);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Test helper: a small 2D world of line segments and a ray caster that makes scans from it
 // (uniform or Flydar-like non-uniform angles), with optional Gaussian range noise.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -45,6 +46,17 @@ inline std::vector<Segment> make_room() {
   s.push_back({{5, 3}, {7, 4.5}});
   off_cell_edges(s);
   return s;
+}
+
+// Distance from `p` to the nearest segment of `world` (inf for an empty world).
+inline double wall_distance_m(const std::vector<Segment>& world, const Eigen::Vector2d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& s : world) {
+    const Eigen::Vector2d e = s.b - s.a;
+    const double u = std::clamp((p - s.a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (s.a + u * e - p).norm());
+  }
+  return best;
 }
 
 // Range from `origin` along `angle` to the nearest segment (inf if none).
