@@ -67,6 +67,7 @@ void load_slam_config(ConfigMap& m, SlamConfig& c) {
       .get("normal_radius_m", c.normal_radius_m, 0.01, 100.0)
       .get("normal_max_flatness", c.normal_max_flatness, 0.0, 1.0)
       .get("refine_free_direction_floor", c.refine_free_direction_floor, 0.0, 1.0)
+      .get("refine_normal_balance_max", c.refine_normal_balance_max, 0.0, 1000.0)
       .get("max_speed_m_s", c.max_speed_m_s, 0.01, 1e4)
       .get("max_turn_rate_rad_s", c.max_turn_rate_rad_s, 0.01, 1e4)
       .get("odometry_jump_min_m", c.odometry_jump_min_m, 0.0, 1e4)

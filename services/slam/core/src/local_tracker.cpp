@@ -268,6 +268,9 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
       ro.max_iterations = config_.refine_max_iterations;
       ro.unknown_probability = static_cast<float>(unknown_for(*target));
       ro.free_direction_floor = use_normals ? config_.refine_free_direction_floor : 0.0;
+      // Not on scans with point times (Flydar's): their de-skew refinements run without normals,
+      // and with the balance the moving-room test drifted (de-skewed 0.017 -> 0.062 m RMS).
+      ro.normal_balance_max = has_times ? 0.0 : config_.refine_normal_balance_max;
       const Rigid2 prior{centre.x, centre.y, start.theta};
       m.refined = refine_match(target->grid, prior, start, points, ro, normals_or_none);
       for (int i = 0; timed && have_pose_ && dt > 0.0 && dt <= config_.velocity_max_gap_s && i < config_.deskew_refinements;

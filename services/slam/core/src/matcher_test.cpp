@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -357,6 +358,46 @@ TEST(ScanMatcher, FreeDirectionFloorHoldsTheCorridorNearThePrior) {
   EXPECT_GT(free.pose.x - truth.x, 0.08);
   EXPECT_LT(floored.pose.x - truth.x, free.pose.x - truth.x - 0.02);  // here 0.059 m against 0.092 m
   EXPECT_NEAR(floored.pose.y, truth.y, 0.005);
+}
+
+TEST(ScanMatcher, NormalBalanceLetsTheEndWallMoveTheMatchAlongTheCorridor) {
+  // The sensor drove 6 cm on but the prediction (the prior) says it stood still, as after a stop
+  // (ACES at 1151 s). Only the end wall's 6 of 208 points say it moved, against the prior's pull
+  // (here twice the default weight: the correlative search's translation cost adds its own pull in
+  // the tracker). Weighted by n^T M^-1 n / 2 (capped at 5) they carry as much information along the
+  // corridor as the two walls carry across it.
+  const ProbabilityGrid grid = corridor_grid(15.06);
+  const Rigid2 prior{10.0, 0.0, 0.0};
+  const double moved_x = 10.06;
+  const PointCloud points = corridor_scan(5.0);
+  const PointCloud normals = surface_normals(points, points, 7, 1.0f, 0.05f);
+  RefineOptions ro;
+  ro.translation_weight = 2.0;
+  const MatchResult plain = refine_match(grid, prior, prior, points, ro, &normals);
+  ro.normal_balance_max = 5.0;
+  const MatchResult balanced = refine_match(grid, prior, prior, points, ro, &normals);
+  std::printf("along the corridor: %.4f m short with the balance, %.4f m without\n", moved_x - balanced.pose.x,
+              moved_x - plain.pose.x);
+  EXPECT_GT(moved_x - plain.pose.x, 0.025);  // 0.035 m here
+  EXPECT_LT(std::abs(moved_x - balanced.pose.x), 0.5 * (moved_x - plain.pose.x));  // 0.011 m
+  EXPECT_NEAR(balanced.pose.y, prior.y, 0.005);
+  EXPECT_NEAR(balanced.pose.theta, prior.theta, 0.002);
+  // The score is still the plain mean probability: the balance weights the cost only.
+  double sum = 0.0;
+  for (const auto& p : points) {
+    const Eigen::Vector2d w = balanced.pose * p.cast<double>();
+    sum += static_cast<double>(interpolate_probability(grid, w.x(), w.y()));
+  }
+  EXPECT_NEAR(balanced.score, sum / static_cast<double>(points.size()), 1e-9);
+  // Without an end wall every normal faces across: nothing to balance, the same match to the bit.
+  const PointCloud open = corridor_scan(0.0);
+  const PointCloud open_normals = surface_normals(open, open, 7, 1.0f, 0.05f);
+  const MatchResult open_balanced = refine_match(grid, prior, {10.05, 0.02, 0.01}, open, ro, &open_normals);
+  ro.normal_balance_max = 0.0;
+  const MatchResult open_plain = refine_match(grid, prior, {10.05, 0.02, 0.01}, open, ro, &open_normals);
+  EXPECT_EQ(open_balanced.pose.x, open_plain.pose.x);
+  EXPECT_EQ(open_balanced.pose.y, open_plain.pose.y);
+  EXPECT_EQ(open_balanced.pose.theta, open_plain.pose.theta);
 }
 
 TEST(FillSurfaces, FillsBetweenReturnsOnOneLineOnly) {

@@ -75,6 +75,25 @@ MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const
       normal[i] = Eigen::Vector2d(c0 * n.x() - s0 * n.y(), s0 * n.x() + c0 * n.y());
     }
   }
+  // Per point: the square root of its weight in the cost (normal_balance_max).
+  std::vector<double> point_scale;
+  if (normals && options.normal_balance_max > 1.0) {
+    Eigen::Matrix2d M = Eigen::Matrix2d::Zero();
+    int count = 0;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (normal[i].squaredNorm() > 0.5) {
+        M += normal[i] * normal[i].transpose();
+        ++count;
+      }
+    // Normals all one way (a single wall): nothing to balance against.
+    if (count >= 2 && M.determinant() > 1e-6 * count * count) {
+      const Eigen::Matrix2d Minv = (M / count).inverse();
+      point_scale.assign(points.size(), 1.0);
+      for (std::size_t i = 0; i < points.size(); ++i)
+        if (normal[i].squaredNorm() > 0.5)
+          point_scale[i] = std::sqrt(std::min(options.normal_balance_max, 0.5 * normal[i].dot(Minv * normal[i])));
+    }
+  }
   const double s = options.occupied_weight / std::sqrt(static_cast<double>(points.size()));
   const double wt = options.translation_weight, wr = options.rotation_weight;
 
@@ -101,7 +120,8 @@ MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const
       double gx = 0.0, gy = 0.0;
       const double prob =
           interpolate_probability(grid, wx, wy, H ? &gx : nullptr, H ? &gy : nullptr, options.unknown_probability);
-      const double r = s * (1.0 - prob);
+      const double si = point_scale.empty() ? s : s * point_scale[i];
+      const double r = si * (1.0 - prob);
       cost += r * r;
       if (H && projected) {
         const double gn = gx * normal[i].x() + gy * normal[i].y();
@@ -110,7 +130,7 @@ MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const
       }
       if (H) {
         // d(wx, wy)/dtheta = (-sn px - c py, c px - sn py)
-        const Eigen::Vector3d J(-s * gx, -s * gy, -s * (gx * (-sn * px - c * py) + gy * (c * px - sn * py)));
+        const Eigen::Vector3d J(-si * gx, -si * gy, -si * (gx * (-sn * px - c * py) + gy * (c * px - sn * py)));
         *H += J * J.transpose();
         *g += J * r;
       }

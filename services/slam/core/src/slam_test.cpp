@@ -240,7 +240,7 @@ TEST(Slam, DeskewsScansMeasuredWhileMoving) {
   std::printf("moving scans: position error RMS / max, skewed %.4f / %.4f m, de-skewed %.4f / %.4f m\n", skewed_rms,
               skewed_max, deskewed_rms, deskewed_max);
   EXPECT_EQ(deskewed.counters.scans_accepted, deskewed.truth.size());
-  // Measured: skewed 0.068 m, de-skewed 0.018 m (before local_unknown_young_scans, whose first
+  // Measured: skewed 0.107 m, de-skewed 0.017 m (round 17; before local_unknown_young_scans, whose first
   // submap of the 5 scans at rest held the start back: 0.177 / 0.042 m; the path turns on the spot
   // at its waypoints, where the velocity of the last scans is wrong).
   EXPECT_GT(skewed_rms, 0.05);

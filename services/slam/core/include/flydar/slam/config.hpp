@@ -140,7 +140,14 @@ struct SlamConfig {
   int normal_neighbours = 7;
   double normal_radius_m = 1.0;
   double normal_max_flatness = 0.05;
-  double refine_free_direction_floor = 0.1;
+  // Round 17: the points facing a corridor's weak direction (its end wall) weighted up instead
+  // (`refine_normal_balance_max`, RefineOptions::normal_balance_max), the floor off. Without
+  // odometry ACES 0.158 -> 0.0419 m (a stall after a stop no longer drifts 7 m and its loop closes),
+  // Intel 0.0204 -> 0.0226, MIT CSAIL 0.0264 -> 0.0270, fr079 0.0422 -> 0.0420; with odometry
+  // nothing changes (no normals). Balance 5 with the floor 0.1: ACES 0.0428, Intel 0.0235. Scans
+  // with point times (Flydar's) are not balanced (local_tracker.cpp).
+  double refine_free_direction_floor = 0.0;
+  double refine_normal_balance_max = 5.0;
   // With odometry the prediction is the odometry delta (same window and priors as without). Odometry
   // that disagrees with the constant-velocity extrapolation by more than this (a jump of the
   // odometry, MIT CSAIL: 0.85 m in one 0.2 s step) is not trusted for this scan: the search is

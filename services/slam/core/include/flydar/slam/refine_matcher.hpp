@@ -19,6 +19,10 @@ struct RefineOptions {
   // > 0: along a direction of translation where the points carry less than this fraction of the
   // best direction's information (at the start), the prior adds the difference (a corridor).
   double free_direction_floor = 0.0;
+  // > 1 (with normals): each point with a normal is weighted by n^T M^-1 n / 2, capped at this,
+  // where M is the mean of n n^T over those points, so the few points facing a weak direction (the
+  // end wall of a corridor) carry as much information as the many facing the strong one. 0: off.
+  double normal_balance_max = 0.0;
 };
 
 // Probability at a point (m, grid frame), bicubically interpolated, and its gradient (1/m).
