@@ -129,8 +129,9 @@ struct SlamConfig {
   // end) only by its motion across that line (refine_matcher.hpp): normals from the
   // `normal_neighbours` nearest returns within `normal_radius_m`, a line where the spread across is
   // at most `normal_max_flatness` of the spread along (covariance eigenvalues). With it, the
-  // refinement's prior holds the translation along nearly free directions
-  // (`refine_free_direction_floor`, RefineOptions::free_direction_floor).
+  // refinement's prior can hold the translation along nearly free directions
+  // (`refine_free_direction_floor`, RefineOptions::free_direction_floor; off since round 17), and
+  // the points are weighted by their normals (`refine_normal_balance_max`, below).
   // Both act only on scans without odometry, unless `surface_normals_with_odometry` (then: not
   // while the odometry is proven). Round 11: on since the graph's Huber losses; without odometry
   // Intel 0.0506 -> 0.0412 m, MIT CSAIL 0.0333 -> 0.0271; on scans with odometry too (or on those

@@ -1,9 +1,10 @@
 #pragma once
 // Continuous scan-to-grid refinement: Levenberg-Marquardt on the pose (x, y, theta) minimising
-//   sum_i (w_occ / sqrt(N) * (1 - P(T p_i)))^2 + w_t^2 |t - t_prior|^2 + w_r^2 (theta - theta_prior)^2
+//   sum_i u_i (w_occ / sqrt(N) * (1 - P(T p_i)))^2 + w_t^2 |t - t_prior|^2 + w_r^2 (theta - theta_prior)^2
 // where P is the grid's probability interpolated bicubically (Catmull-Rom over cell centres), the
 // cost of Hess et al., ICRA 2016, section V (their Ceres scan matcher), solved here with analytic
-// derivatives in a few microseconds per iteration.
+// derivatives in a few microseconds per iteration. u_i = 1 unless RefineOptions::normal_balance_max
+// weights the points by their surface normals.
 #include "flydar/slam/correlative_matcher.hpp"
 #include "flydar/slam/grid.hpp"
 #include "flydar/slam/scan.hpp"
@@ -21,7 +22,9 @@ struct RefineOptions {
   double free_direction_floor = 0.0;
   // > 1 (with normals): each point with a normal is weighted by n^T M^-1 n / 2, capped at this,
   // where M is the mean of n n^T over those points, so the few points facing a weak direction (the
-  // end wall of a corridor) carry as much information as the many facing the strong one. 0: off.
+  // end wall of a corridor) carry as much information as the many facing the strong one (in a room
+  // the weights stay near 1). Points without a normal keep weight 1; the score is unweighted.
+  // <= 1: off.
   double normal_balance_max = 0.0;
 };
 
