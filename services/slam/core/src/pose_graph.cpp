@@ -84,7 +84,7 @@ void PoseGraph::add_loop_constraint(int si, int node_index, const LoopMatch& mat
   c.T_a_b = match.T_submap_node;
   c.translation_weight = config_.loop_translation_weight;
   c.rotation_weight = config_.loop_rotation_weight;
-  c.huber_scale = config_.loop_huber_scale;
+  c.huber_scale = wide ? config_.loop_wide_huber_scale : config_.loop_huber_scale;
   constraints_.push_back(c);
   loops_.push_back({node_index, si, wide, match.score, match.T_submap_node, constraints_.size() - 1, false});
   ++stats_.loop_closures;
@@ -117,6 +117,13 @@ Rigid2 wide_search_estimate(const Rigid2& T_global_submap, const Rigid2& T_globa
   if (from_odometry && last_node_odometry && node_odometry)
     return T_global_submap.inverse() * T_global_last_node * (last_node_odometry->inverse() * *node_odometry);
   return T_global_submap.inverse() * T_global_node;
+}
+
+bool wide_search_due(const SlamConfig& config, int index, int last_closure_node, bool has_odometry) {
+  if (config.loop_wide_window_m <= 0.0 || index % std::max(config.loop_wide_every_n_nodes, 1) != 0) return false;
+  const int open_nodes =
+      has_odometry && config.loop_wide_from_odometry ? config.loop_wide_open_nodes_odometry : config.loop_wide_open_nodes;
+  return index - last_closure_node >= open_nodes;
 }
 
 std::vector<std::size_t> agreeing_candidates(const std::vector<WideLoopCandidate>& pool, const WideLoopCandidate& c,
@@ -266,8 +273,7 @@ int PoseGraph::add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optio
     }
   }
   if (closed) last_closure_node_ = index;
-  if (config_.loop_wide_window_m > 0.0 && index % config_.loop_wide_every_n_nodes == 0 &&
-      index - last_closure_node_ >= config_.loop_wide_open_nodes) {
+  if (wide_search_due(config_, index, last_closure_node_, nodes_[static_cast<std::size_t>(index)].odometry.has_value())) {
     if (wide_search(index)) {
       closed = true;
       last_closure_node_ = index;

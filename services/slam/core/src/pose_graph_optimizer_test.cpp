@@ -112,5 +112,44 @@ TEST(PoseGraphOptimizer, ShippedHuberScaleKeepsAWrongLoopClosureFromBendingTheCh
   EXPECT_LT(offset_shipped, 0.05);  // a fifth of the wrong closure's 0.25 m
 }
 
+// The end of a long loop held where the drift put it: 30 nodes 0.2 m apart, chained by exact local
+// matches, each held 0.7 m off the truth with the node-in-submap weight and Huber scale (as the
+// rest of a long loop's graph holds its end; here against the frame). Three agreeing closures of
+// the wide search put the last nodes at the truth. Returns how far the end node stays from it.
+double end_offset_against_the_drift(double wide_huber_scale) {
+  const SlamConfig config;
+  constexpr int kNodes = 30;
+  const Rigid2 drift{0.0, 0.7, 0.0};
+  std::vector<Rigid2> truth, nodes;
+  for (int i = 0; i < kNodes; ++i) truth.push_back({0.2 * i, 0.0, 0.0});
+  std::vector<Rigid2> submaps = {Rigid2::identity()};
+  std::vector<RelativeConstraint> c;
+  for (int i = 0; i < kNodes; ++i) {
+    nodes.push_back(drift * truth[static_cast<std::size_t>(i)]);
+    if (i > 0) {
+      c.push_back({RelativeConstraint::Kind::NodeNode, i - 1, i,
+                   truth[static_cast<std::size_t>(i - 1)].inverse() * truth[static_cast<std::size_t>(i)],
+                   config.local_translation_weight, config.local_rotation_weight, 0.0});
+    }
+    c.push_back({RelativeConstraint::Kind::SubmapNode, 0, i, nodes.back(),
+                 config.intra_translation_weight, config.intra_rotation_weight, config.intra_huber_scale});
+  }
+  for (int i = kNodes - 3; i < kNodes; ++i) {
+    c.push_back({RelativeConstraint::Kind::SubmapNode, 0, i, truth[static_cast<std::size_t>(i)], config.loop_translation_weight,
+                 config.loop_rotation_weight, wide_huber_scale});
+  }
+  optimize_pose_graph(submaps, nodes, c, 100);
+  const double after = (truth.back().inverse() * nodes.back()).norm();
+  std::printf("wide closures' Huber scale %.0f: the end %.3f m from the truth (the drift %.1f m)\n", wide_huber_scale,
+              after, drift.norm());
+  return after;
+}
+
+TEST(PoseGraphOptimizer, ConfirmedWideClosuresPullAgainstTheDrift) {
+  const double shipped = end_offset_against_the_drift(SlamConfig{}.loop_wide_huber_scale);
+  const double bounded = end_offset_against_the_drift(SlamConfig{}.loop_huber_scale);
+  EXPECT_LT(shipped, 0.5 * bounded);
+}
+
 }  // namespace
 }  // namespace flydar::slam

@@ -60,5 +60,34 @@ TEST(WideSearchEstimate, FromTheSubmapsLastNodeAndTheOdometrySinceWhenBothHaveIt
   EXPECT_GT((from_odometry.inverse() * graph).norm(), 3.0);
 }
 
+TEST(WideSearchDue, OpensSoonerForANodeWithOdometry) {
+  const SlamConfig c;
+  ASSERT_LT(c.loop_wide_open_nodes_odometry, c.loop_wide_open_nodes);
+  const int last = 1000;  // the last loop closure
+  const int every = c.loop_wide_every_n_nodes;
+  const auto first_due = [&](const SlamConfig& config, bool odometry) {
+    for (int i = last; i < last + 10000; ++i)
+      if (wide_search_due(config, i, last, odometry)) return i - last;
+    return -1;
+  };
+  // The first node due is the first multiple of loop_wide_every_n_nodes at least that many nodes on.
+  const auto expected = [&](int open) { return ((last + open + every - 1) / every) * every - last; };
+  EXPECT_EQ(first_due(c, true), expected(c.loop_wide_open_nodes_odometry));
+  EXPECT_EQ(first_due(c, false), expected(c.loop_wide_open_nodes));
+  // Only every loop_wide_every_n_nodes-th node.
+  const int due = last + expected(c.loop_wide_open_nodes_odometry);
+  EXPECT_TRUE(wide_search_due(c, due + every, last, true));
+  EXPECT_FALSE(wide_search_due(c, due + 1, last, true));
+  // Without loop_wide_from_odometry a node with odometry is located by the graph: the plain count.
+  SlamConfig graph_located = c;
+  graph_located.loop_wide_from_odometry = false;
+  EXPECT_EQ(first_due(graph_located, true), expected(c.loop_wide_open_nodes));
+  // Window 0: off.
+  SlamConfig off = c;
+  off.loop_wide_window_m = 0.0;
+  EXPECT_EQ(first_due(off, true), -1);
+  EXPECT_EQ(first_due(off, false), -1);
+}
+
 }  // namespace
 }  // namespace flydar::slam

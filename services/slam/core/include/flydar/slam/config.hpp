@@ -210,6 +210,17 @@ struct SlamConfig {
   double loop_wide_min_score = 0.38;
   double loop_wide_min_path_m = 200.0;
   int loop_wide_open_nodes = 200;
+  // For a node with odometry (and loop_wide_from_odometry) the wide search opens after this many
+  // nodes without a closure instead. The hospital's log ends where it began (4600-4820 s): with 200
+  // its closures at 4650-4667 s (against 1427-1535 s) kept the search shut to the end, and the
+  // relations between the log's start and its end stayed 0.4-1.1 m off. Round 18, with
+  // loop_wide_huber_scale 0: the hospital with odometry 0.1117 -> 0.1049 m (10 / 25 / 40 / 50 / 75 /
+  // 100: 0.158 / 0.1049 / 0.1068 / 0.1077 / 0.1113 / 0.1121), the other logs with odometry the same
+  // digits (they search, 38-190 times, and close none: Intel with odometry about 10% and MIT CSAIL
+  // about 35% more CPU). Without odometry the search stays at loop_wide_open_nodes: at 25
+  // Intel, ACES and fr079 closed 6, 12 and 6 wide loops, wrongly (Intel 0.0226 -> 0.0397 m), and
+  // at 40 Intel 3.
+  int loop_wide_open_nodes_odometry = 25;
   int loop_wide_every_n_nodes = 10;
   int loop_wide_submaps = 8;
   int loop_wide_agree = 3;
@@ -227,6 +238,14 @@ struct SlamConfig {
   // rare wrong one) pull with a bounded force and do not bend the trajectory between them (round 11:
   // Intel with odometry 0.0489 -> 0.0323 m; 50, the scale before, was quadratic up to 25 cm).
   double loop_huber_scale = 10.0;
+  // The same for the closures of the wide search (loop_wide_*; 0: none, quadratic however far).
+  // Several agreeing matches confirmed each of them, and they close a long loop against the many
+  // stiff constraints along it: under the bounded force of loop_huber_scale the hospital's last
+  // closures (4390-4408 s and 4703-4716 s, three each) stayed 0.58-0.88 m from the graph, and the
+  // relations between the log's start and its end 0.9-1.5 m off. Round 18: the hospital with
+  // odometry 0.1267 -> 0.1117 m (50: the same digits, no closure ends beyond it); no other log
+  // closes a wide loop.
+  double loop_wide_huber_scale = 0.0;
   // After the final optimisation (Slam::finish), the loop closures whose residual (where the closure
   // puts its node, against the node's estimate; PoseGraph::loop_residual) exceeds this are dropped
   // and the graph is solved again (0: keep every closure). The Huber loss bounds a wrong closure's

@@ -70,6 +70,12 @@ Rigid2 wide_search_estimate(const Rigid2& T_global_submap, const Rigid2& T_globa
                             const std::optional<Rigid2>& last_node_odometry, const Rigid2& T_global_node,
                             const std::optional<Rigid2>& node_odometry, bool from_odometry);
 
+// Whether the wide loop search looks for node `index` (loop_wide_*, config.hpp): every
+// loop_wide_every_n_nodes-th node, once loop_wide_open_nodes nodes have passed since the last loop
+// closure, or loop_wide_open_nodes_odometry for a node with odometry (with loop_wide_from_odometry:
+// it is looked for where the odometry puts it). Never with loop_wide_window_m 0.
+bool wide_search_due(const SlamConfig& config, int index, int last_closure_node, bool has_odometry);
+
 struct PoseGraphStats {
   std::uint64_t loop_searches = 0;
   std::uint64_t loop_closures = 0;
