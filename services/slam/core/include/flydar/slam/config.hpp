@@ -204,7 +204,9 @@ struct SlamConfig {
   // where the odometry since the submap's last node puts it (wide_search_estimate, pose_graph.hpp):
   // over the hospital's large loop the odometry's heading drifts 0.5-8.5 deg, the scan matching's
   // up to 30 deg. Round 12: that and the score 0.42 -> 0.38 (the correct matches score 0.38-0.46)
-  // took the hospital with odometry from 0.3138 to 0.2734 m; no other log opens the wide search.
+  // took the hospital with odometry from 0.3138 to 0.2734 m; no other log opened the wide search
+  // then (since round 18 the other logs with odometry open it, loop_wide_open_nodes_odometry, and
+  // close nothing).
   double loop_wide_window_m = 30.0;
   bool loop_wide_from_odometry = true;
   double loop_wide_min_score = 0.38;
