@@ -58,15 +58,21 @@ std::optional<std::size_t> LocalTracker::velocity_window(std::int64_t stamp_ns, 
   return first;
 }
 
-std::optional<Rigid2> LocalTracker::extrapolate(std::int64_t stamp_ns, bool timed_scan) const {
+int LocalTracker::median_scans(bool with_odometry) const {
+  return !with_odometry && config_.velocity_median_scans_without_odometry > 0
+             ? config_.velocity_median_scans_without_odometry
+             : config_.velocity_median_scans;
+}
+
+std::optional<Rigid2> LocalTracker::extrapolate(std::int64_t stamp_ns, bool timed_scan, bool with_odometry) const {
   // Constant velocity per scan (some logs stamp their scans in bursts, Intel: several a millisecond
   // apart then a gap, while the scans themselves come at a steady rate): for scans without point
   // times the median motion between consecutive scans over the last `velocity_median_scans`, else
   // the mean over the last `velocity_scans`; with `velocity_per_time` per elapsed time when the
   // stamps are regular. No extrapolation across a gap in the data.
-  const bool median = config_.velocity_median_scans > 0 && !timed_scan;
-  const std::optional<std::size_t> window =
-      velocity_window(stamp_ns, median ? config_.velocity_median_scans : config_.velocity_scans);
+  const int median_count = median_scans(with_odometry);
+  const bool median = median_count > 0 && !timed_scan;
+  const std::optional<std::size_t> window = velocity_window(stamp_ns, median ? median_count : config_.velocity_scans);
   if (!window) return std::nullopt;
   const std::size_t first = *window;
   const std::size_t k = history_.size() - 1 - first;
@@ -111,7 +117,7 @@ LocalTracker::Prediction LocalTracker::predict(std::int64_t stamp_ns, const std:
   Prediction p;
   p.search.min_angular_step_rad = config_.correlative_min_angular_step_rad;
   p.search.min_score = kMinProbability;
-  const std::optional<Rigid2> extrapolation = have_pose_ ? extrapolate(stamp_ns, timed_scan) : std::nullopt;
+  const std::optional<Rigid2> extrapolation = have_pose_ ? extrapolate(stamp_ns, timed_scan, odometry.has_value()) : std::nullopt;
   const Rigid2 extrapolated = extrapolation ? *extrapolation : (have_pose_ ? last_pose_ : Rigid2::identity());
   double odometry_gap_m = 0.0;
   if (have_pose_ && odometry && last_odometry_) {
@@ -231,6 +237,7 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   };
   bool vindicated = false;
   bool scored = false;  // matched against a submap (the first scan of a log has none)
+  std::array<double, 3> information{};  // the match's, when matched with normals
   if (const Submap* target = submaps_.target()) {
     scored = true;
     const PointCloud points = match_points(*scan);
@@ -312,6 +319,10 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
     }
     pose = match.refined.pose;
     result.score = match.refined.score;
+    // Not for scans with point times (Flydar's): on the simulated office flights the weighting
+    // measured 0.001-0.002 m worse over three seeds (local_information_floor, config.hpp).
+    if (use_normals && !has_times)
+      information = {match.refined.information_xx, match.refined.information_xy, match.refined.information_yy};
     if (have_pose_) {
       // A match implying an impossible speed is a wrong match: reject the scan.
       const double dt_jump = std::max(dt, 0.05);
@@ -337,7 +348,8 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
       odometry_rotation_errors_.pop_front();
   }
   history_.emplace_back(stamp_ns, pose);
-  const int kept = std::max({config_.velocity_scans, config_.velocity_median_scans, 1});
+  const int kept = std::max(
+      {config_.velocity_scans, config_.velocity_median_scans, config_.velocity_median_scans_without_odometry, 1});
   while (history_.size() > static_cast<std::size_t>(kept) + 1) history_.pop_front();
   last_stamp_ns_ = stamp_ns;
   last_pose_ = pose;
@@ -360,6 +372,7 @@ LocalResult LocalTracker::add(std::int64_t stamp_ns, const RangeData& data, cons
   node_pose_ = pose;
   NodeInfo node;
   node.local_pose = pose;
+  node.translation_information = information;
   node.returns = scan->returns;
   node.misses = scan->misses;
   node.loop_points = adaptive_voxel_filter(scan->returns, config_.loop_points_min,

@@ -400,6 +400,37 @@ TEST(ScanMatcher, NormalBalanceLetsTheEndWallMoveTheMatchAlongTheCorridor) {
   EXPECT_EQ(open_balanced.pose.theta, open_plain.pose.theta);
 }
 
+TEST(ScanMatcher, ReportsTheCorridorsWeakDirectionInItsInformation) {
+  // Two walls along x: with normals the points say nothing along the corridor; an end wall adds a
+  // little. The information excludes the prior, and the correlative search reports none.
+  const Rigid2 truth{10.0, 0.0, 0.0};
+  const ProbabilityGrid open_grid = corridor_grid(0.0);
+  const PointCloud open = corridor_scan(0.0);
+  const PointCloud open_normals = surface_normals(open, open, 7, 1.0f, 0.05f);
+  RefineOptions ro;
+  const MatchResult walls = refine_match(open_grid, truth, truth, open, ro, &open_normals);
+  EXPECT_GT(walls.information_yy, 0.0);
+  EXPECT_LT(walls.information_xx, 1e-3 * walls.information_yy);
+  ro.translation_weight = 5.0;  // the prior is not in it
+  const MatchResult stiffer = refine_match(open_grid, truth, truth, open, ro, &open_normals);
+  // (the prior would add 25 - 1 = 24 here; the pose moves a little, so does the information)
+  EXPECT_NEAR(stiffer.information_yy, walls.information_yy, 0.05 * walls.information_yy);
+  ro.translation_weight = 1.0;
+  const ProbabilityGrid ended_grid = corridor_grid(15.0);
+  const PointCloud ended = corridor_scan(5.0);
+  const PointCloud ended_normals = surface_normals(ended, ended, 7, 1.0f, 0.05f);
+  const MatchResult end_wall = refine_match(ended_grid, truth, truth, ended, ro, &ended_normals);
+  std::printf("information along / across the corridor: %.3g / %.3g without an end wall, %.3g / %.3g with one\n",
+              walls.information_xx, walls.information_yy, end_wall.information_xx, end_wall.information_yy);
+  EXPECT_GT(end_wall.information_xx, 10.0 * std::max(walls.information_xx, 1e-9));
+  EXPECT_LT(end_wall.information_xx, 0.5 * end_wall.information_yy);
+  CorrelativeOptions co;
+  co.angular_window_rad = 0.05;
+  const MatchResult coarse = correlative_match(open_grid, truth, open, co);
+  EXPECT_EQ(coarse.information_xx, 0.0);
+  EXPECT_EQ(coarse.information_yy, 0.0);
+}
+
 TEST(FillSurfaces, FillsBetweenReturnsOnOneLineOnly) {
   // A wall along y = 1 seen from the origin: the returns spread as the wall turns away.
   PointCloud wall;

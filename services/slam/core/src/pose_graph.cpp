@@ -222,8 +222,11 @@ int PoseGraph::add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optio
     c.T_a_b = prev.local_pose.inverse() * node.local_pose;
     c.translation_weight = config_.local_translation_weight;
     c.rotation_weight = config_.local_rotation_weight;
+    c.translation_sqrt_information =
+        normalised_sqrt_information(info.translation_information, prev.local_pose.theta, config_.local_information_floor);
     constraints_.push_back(c);
     if (prev.odometry && node.odometry) {
+      c.translation_sqrt_information = {1.0, 0.0, 1.0};
       c.T_a_b = prev.odometry->inverse() * *node.odometry;
       c.translation_weight = config_.odometry_translation_weight;
       c.rotation_weight = config_.odometry_rotation_weight;
@@ -253,6 +256,9 @@ int PoseGraph::add_node(std::int64_t stamp_ns, NodeInfo&& info, const std::optio
     c.translation_weight = config_.intra_translation_weight;
     c.rotation_weight = config_.intra_rotation_weight;
     c.huber_scale = config_.intra_huber_scale;
+    // The submaps' frames are the local frame's orientation (Submap::local_pose).
+    c.translation_sqrt_information =
+        normalised_sqrt_information(info.translation_information, submap->local_pose().theta, config_.local_information_floor);
     constraints_.push_back(c);
   }
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <random>
 
 namespace flydar::slam {
@@ -149,6 +151,94 @@ TEST(PoseGraphOptimizer, ConfirmedWideClosuresPullAgainstTheDrift) {
   const double shipped = end_offset_against_the_drift(SlamConfig{}.loop_wide_huber_scale);
   const double bounded = end_offset_against_the_drift(SlamConfig{}.loop_huber_scale);
   EXPECT_LT(shipped, 0.5 * bounded);
+}
+
+TEST(NormalisedSqrtInformation, ScalesFloorsAndRotatesIntoTheResidualFrame) {
+  // A corridor along x: 100 times more information across it than along it.
+  const std::array<double, 3> corridor{1.0, 0.0, 100.0};
+  const auto l = normalised_sqrt_information(corridor, 0.0, 0.1);
+  EXPECT_NEAR(l[0], std::sqrt(0.1), 1e-12);  // 0.01 of the largest, floored at 0.1
+  EXPECT_NEAR(l[1], 0.0, 1e-12);
+  EXPECT_NEAR(l[2], 1.0, 1e-12);
+  // Seen from a frame turned 90 degrees, the weak direction is that frame's y.
+  const auto turned = normalised_sqrt_information(corridor, M_PI / 2, 0.1);
+  EXPECT_NEAR(turned[0], 1.0, 1e-12);
+  EXPECT_NEAR(turned[1], 0.0, 1e-12);
+  EXPECT_NEAR(turned[2], std::sqrt(0.1), 1e-12);
+  // Above the floor the ratio is kept; scaling the information changes nothing.
+  const auto kept = normalised_sqrt_information({25.0, 0.0, 100.0}, 0.0, 0.1);
+  EXPECT_NEAR(kept[0], 0.5, 1e-12);
+  const auto scaled = normalised_sqrt_information({2500.0, 0.0, 10000.0}, 0.0, 0.1);
+  EXPECT_NEAR(scaled[0], 0.5, 1e-12);
+  // 45 degrees: L^2 reproduces the normalised information with its off-diagonal term.
+  const auto diag = normalised_sqrt_information({50.5, 49.5, 50.5}, 0.0, 0.01);  // eigenvalues 1 and 100
+  EXPECT_NEAR(diag[0] * diag[0] + diag[1] * diag[1], 0.505, 1e-9);
+  EXPECT_NEAR(diag[0] * diag[1] + diag[1] * diag[2], 0.495, 1e-9);
+  // Nothing usable: isotropic.
+  const std::array<double, 3> identity{1.0, 0.0, 1.0};
+  EXPECT_EQ(normalised_sqrt_information({0.0, 0.0, 0.0}, 0.3, 0.1), identity);
+  EXPECT_EQ(normalised_sqrt_information({NAN, 0.0, 1.0}, 0.3, 0.1), identity);
+  EXPECT_EQ(normalised_sqrt_information(corridor, 0.3, 0.0), identity);  // off
+  EXPECT_EQ(normalised_sqrt_information(corridor, 0.3, 1.0), identity);
+}
+
+// A corridor the local matching left short: 30 nodes 0.2 m apart along x, of which the ten in
+// the middle were matched 0.14 m apart (a stall: 0.6 m short in all). Nodes 0-14 are in submap 0
+// (held fixed), 15-29 in submap 1, each at its matched pose. Three closures of the last nodes
+// against submap 0 know the truth. Returns how far the end stays short along the corridor, and
+// (through `across`) how far it moves across it.
+double stall_left_after_closures(double floor, double* across) {
+  const SlamConfig config;
+  constexpr int kNodes = 30;
+  std::vector<Rigid2> truth, matched;
+  double x = 0.0;
+  for (int i = 0; i < kNodes; ++i) {
+    truth.push_back({0.2 * i, 0.0, 0.0});
+    if (i > 0) x += (i >= 10 && i < 20) ? 0.14 : 0.2;
+    matched.push_back({x, 0.0, 0.0});
+  }
+  // The matches saw the walls (across) a hundred times better than the end wall (along).
+  const std::array<double, 3> information{1.0, 0.0, 100.0};
+  std::vector<Rigid2> submaps = {Rigid2::identity(), matched[15]};
+  std::vector<Rigid2> nodes = matched;
+  std::vector<RelativeConstraint> c;
+  for (int i = 0; i < kNodes; ++i) {
+    const std::size_t u = static_cast<std::size_t>(i);
+    RelativeConstraint local;
+    if (i > 0) {
+      local = {RelativeConstraint::Kind::NodeNode, i - 1, i, matched[u - 1].inverse() * matched[u],
+               config.local_translation_weight, config.local_rotation_weight, 0.0};
+      local.translation_sqrt_information = normalised_sqrt_information(information, matched[u - 1].theta, floor);
+      c.push_back(local);
+    }
+    const int si = i < 15 ? 0 : 1;
+    RelativeConstraint intra{RelativeConstraint::Kind::SubmapNode, si, i,
+                             submaps[static_cast<std::size_t>(si)].inverse() * matched[u],
+                             config.intra_translation_weight, config.intra_rotation_weight, config.intra_huber_scale};
+    intra.translation_sqrt_information = normalised_sqrt_information(information, 0.0, floor);
+    c.push_back(intra);
+  }
+  for (int i = kNodes - 3; i < kNodes; ++i) {
+    c.push_back({RelativeConstraint::Kind::SubmapNode, 0, i, truth[static_cast<std::size_t>(i)],
+                 config.loop_translation_weight, config.loop_rotation_weight, config.loop_huber_scale});
+  }
+  optimize_pose_graph(submaps, nodes, c, 100);
+  const Rigid2 end = truth.back().inverse() * nodes.back();
+  *across = std::abs(end.y);
+  std::printf("local information floor %.2f: the end %.3f m short along the corridor (matched %.3f), %.4f m across\n",
+              floor, -end.x, truth.back().x - matched.back().x, *across);
+  return -end.x;
+}
+
+TEST(PoseGraphOptimizer, CorridorWeightedLocalConstraintsLetClosuresStretchAStall) {
+  double across_shipped = 0.0, across_isotropic = 0.0;
+  const double shipped = stall_left_after_closures(SlamConfig{}.local_information_floor, &across_shipped);
+  const double isotropic = stall_left_after_closures(0.0, &across_isotropic);
+  ASSERT_GT(SlamConfig{}.local_information_floor, 0.0);
+  EXPECT_GT(isotropic, 0.15);  // of the 0.6 m: 0.21 here
+  EXPECT_LT(shipped, 0.25 * isotropic);  // 0.004 m here
+  EXPECT_LT(across_shipped, 1e-6);
+  EXPECT_LT(across_isotropic, 1e-6);
 }
 
 }  // namespace

@@ -188,6 +188,14 @@ MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const
       if (lambda > 1e6) break;
     }
   }
+  {
+    // H was last evaluated at result.pose (the start or the last accepted step).
+    const Eigen::Vector2d jf = free_weight * free_direction;
+    const Eigen::Matrix2d info = H.topLeftCorner<2, 2>() - wt * wt * Eigen::Matrix2d::Identity() - jf * jf.transpose();
+    result.information_xx = info(0, 0);
+    result.information_xy = 0.5 * (info(0, 1) + info(1, 0));
+    result.information_yy = info(1, 1);
+  }
   double sum = 0.0;
   for (const auto& p : points) {
     const Eigen::Vector2d w = result.pose * p.cast<double>();

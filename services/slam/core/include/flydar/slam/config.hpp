@@ -65,6 +65,12 @@ struct SlamConfig {
   // de-skew uses: the median lags a turn by half its window, and a prediction that disagrees with
   // the de-skew velocity stalled the moving-room test (README, round 6). 0: the mean for all.
   int velocity_median_scans = 7;
+  // > 0: the median's count for scans without odometry (their prediction is the extrapolation
+  // alone; with odometry the extrapolation only decides whether the odometry is trusted). 0: the
+  // same count for every scan. Round 19, with local_information_floor 0.1, ACES without odometry
+  // over counts 7 / 8 / 9 / 10: 0.0400 / 0.0425 / 0.0379 / 0.0490 m, and at 9 Intel without
+  // odometry goes over Cartographer's number in two of four perturbations: a jagged optimum, off.
+  int velocity_median_scans_without_odometry = 0;
   // Scans with per-point times (Flydar: one revolution, ~0.17 s) are de-skewed to the sensor frame
   // at their stamp with the constant velocity of the last `velocity_scans` matched poses
   // (deskew.hpp); then, `deskew_refinements` times, again with the velocity from the previous pose
@@ -281,6 +287,16 @@ struct SlamConfig {
   // smaller Huber scale, twice as stiff measured better in 7 of the 10 runs, worse in 2).
   double local_translation_weight = 666.0;
   double local_rotation_weight = 2000.0;
+  // > 0: a node matched with surface normals (no odometry, no point times) weights its local
+  // constraints (in its submaps, and to the node before it) by the match's own information on the
+  // translation, normalised to its largest eigenvalue and floored at this: along a corridor, where
+  // only an end wall says where the scan is, the constraint pulls sqrt(floor) as hard as across it,
+  // so the loop closures can stretch a stretch the matching left short (a stall). 0: isotropic.
+  // Round 19 (without odometry): ACES 0.0419 -> 0.0400 m (floors 0.02 / 0.05 / 0.3: 0.0408 /
+  // 0.0404 / 0.0410), Intel 0.0226 -> 0.0225, MIT CSAIL and fr079 the same digits; scans with
+  // odometry are not touched. On the simulated office flights it measured 0.001-0.002 m worse over
+  // three seeds, so Flydar scans (with point times) stay isotropic.
+  double local_information_floor = 0.1;
   double odometry_translation_weight = 50.0;  // consecutive nodes, from odometry (when used)
   double odometry_rotation_weight = 100.0;
 

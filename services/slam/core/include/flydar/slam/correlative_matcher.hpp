@@ -22,6 +22,10 @@ struct MatchResult {
   Rigid2 pose;         // T_grid_sensor
   double score = 0.0;  // mean probability of the points' cells, in [kMinProbability, kMaxProbability]
   bool ok = false;
+  // refine_match only: the points' information on the translation at the final pose (the
+  // Gauss-Newton matrix of the cost without the prior, grid frame, symmetric: xx, xy, yy). Zero
+  // from the correlative search.
+  double information_xx = 0.0, information_xy = 0.0, information_yy = 0.0;
 };
 
 // Angular step for which the farthest point of `points` moves by at most `resolution_m`.

@@ -7,6 +7,7 @@
 // then continuous refinement), and, when the motion filter lets it through, inserts it into
 // the active submaps and hands it on as a node of the pose graph. Poses are in the local frame,
 // which drifts; the pose graph corrects it.
+#include <array>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -21,6 +22,10 @@ namespace flydar::slam {
 
 struct NodeInfo {
   Rigid2 local_pose;                               // T_local_sensor
+  // The match's information on the translation (local frame; xx, xy, yy), when it was matched
+  // with surface normals (scans without odometry); zeros otherwise. The pose graph weights the
+  // node's local constraints by it (local_information_floor, config.hpp).
+  std::array<double, 3> translation_information{};
   PointCloud returns;                              // sensor frame (for the map)
   PointCloud misses;
   PointCloud loop_points;                          // sensor frame, reduced for loop closure
@@ -74,7 +79,10 @@ class LocalTracker {
   // `timed_scan`: the scan has per-point times (velocity_median_scans applies only to scans without).
   Prediction predict(std::int64_t stamp_ns, const std::optional<Rigid2>& odometry, bool timed_scan) const;
   // Constant-velocity extrapolation; nullopt when there is none (too few scans, a gap in the data).
-  std::optional<Rigid2> extrapolate(std::int64_t stamp_ns, bool timed_scan) const;
+  // `with_odometry`: the scan has odometry (which median count applies, config.hpp).
+  std::optional<Rigid2> extrapolate(std::int64_t stamp_ns, bool timed_scan, bool with_odometry) const;
+  // How many scan-to-scan motions the median extrapolation spans for such a scan.
+  int median_scans(bool with_odometry) const;
   // The same constant velocity per second, for the de-skew (nullopt in the same cases).
   std::optional<Twist2> velocity(std::int64_t stamp_ns) const;
   // Poses of the history used for the velocity: the first index, nullopt when there is none.
@@ -97,7 +105,7 @@ class LocalTracker {
   std::optional<Rigid2> last_odometry_;
   std::deque<double> recent_scores_;  // the last node_score_window match scores
   std::deque<double> odometry_rotation_errors_;  // |odometry rotation - matched rotation| per scan
-  std::deque<std::pair<std::int64_t, Rigid2>> history_;  // last max(velocity_scans, velocity_median_scans) + 1 poses
+  std::deque<std::pair<std::int64_t, Rigid2>> history_;  // last max(velocity_scans, both median counts) + 1 poses
   bool have_node_ = false;
   std::int64_t node_stamp_ns_ = 0;
   Rigid2 node_pose_;

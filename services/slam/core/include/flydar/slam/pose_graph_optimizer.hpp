@@ -5,6 +5,7 @@
 // residual (w_t * (R_a^T (t_b - t_a) - t_ab), w_r * wrap(theta_b - theta_a - theta_ab)), loop
 // closures under a Huber loss so that a false loop cannot pull the map apart. Solved with Ceres
 // (sparse normal Cholesky, one thread, deterministic). The first submap is held fixed.
+#include <array>
 #include <vector>
 
 #include "flydar/slam/rigid2.hpp"
@@ -20,7 +21,17 @@ struct RelativeConstraint {
   double translation_weight = 1.0;
   double rotation_weight = 1.0;
   double huber_scale = 0.0;  // > 0: Huber loss with this scale
+  // The translation residual (frame a) is multiplied by this symmetric matrix (xx, xy, yy) before
+  // translation_weight: the square root of the measurement's normalised information, so that a
+  // match along a corridor pulls weakly along it. Identity: isotropic.
+  std::array<double, 3> translation_sqrt_information{1.0, 0.0, 1.0};
 };
+
+// The square root of `information` (symmetric, xx xy yy, in the frame F it was measured in)
+// divided by its largest eigenvalue, each eigenvalue at least `floor`, expressed in the residual's
+// frame, whose rotation in F is `theta`. Identity when the information is zero or not finite, or
+// the floor is not in (0, 1).
+std::array<double, 3> normalised_sqrt_information(const std::array<double, 3>& information, double theta, double floor);
 
 struct OptimizerSummary {
   bool converged = false;
