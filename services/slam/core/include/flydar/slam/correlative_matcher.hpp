@@ -23,8 +23,9 @@ struct MatchResult {
   double score = 0.0;  // mean probability of the points' cells, in [kMinProbability, kMaxProbability]
   bool ok = false;
   // refine_match only: the points' information on the translation at the final pose (the
-  // Gauss-Newton matrix of the cost without the prior, grid frame, symmetric: xx, xy, yy). Zero
-  // from the correlative search.
+  // translation block of the Gauss-Newton matrix of the cost without the prior, with the points'
+  // normal-balance weights, not marginalised over the rotation; grid frame, symmetric: xx, xy,
+  // yy). Zero from the correlative search.
   double information_xx = 0.0, information_xy = 0.0, information_yy = 0.0;
 };
 

@@ -23,8 +23,9 @@ namespace flydar::slam {
 struct NodeInfo {
   Rigid2 local_pose;                               // T_local_sensor
   // The match's information on the translation (local frame; xx, xy, yy), when it was matched
-  // with surface normals (scans without odometry); zeros otherwise. The pose graph weights the
-  // node's local constraints by it (local_information_floor, config.hpp).
+  // with surface normals and has no point times (the public logs without odometry); zeros
+  // otherwise. The pose graph weights the node's local constraints by it (local_information_floor,
+  // config.hpp).
   std::array<double, 3> translation_information{};
   PointCloud returns;                              // sensor frame (for the map)
   PointCloud misses;

@@ -34,7 +34,8 @@ float interpolate_probability(const ProbabilityGrid& grid, double x, double y, d
                               double* dpdy = nullptr, float unknown = kMinProbability);
 
 // Refines `start` (T_grid_sensor); the prior is `prior`. result.score is the mean interpolated
-// probability at the final pose.
+// probability at the final pose; result.information_* the points' information on the translation
+// there (MatchResult).
 // With `normals` (one per point, sensor frame; zero: none), a point with a normal is scored where
 // the pose moves it along its normal only: its motion along its own surface, from where `start` put
 // it, is left out. Along a wall the grid's probability changes with how often each cell was seen,
