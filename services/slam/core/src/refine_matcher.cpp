@@ -154,14 +154,19 @@ MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const
     return cost;
   };
 
+  // The points' information on the translation: H's translation block without the prior's terms.
+  const auto points_information = [&](const Eigen::Matrix3d& hessian) {
+    const Eigen::Vector2d jf = free_weight * free_direction;
+    return Eigen::Matrix2d(hessian.topLeftCorner<2, 2>() - wt * wt * Eigen::Matrix2d::Identity() - jf * jf.transpose());
+  };
   Eigen::Matrix3d H;
   Eigen::Vector3d g;
   double lambda = 1e-3;
   double cost = evaluate(result.pose, &H, &g);
   if (options.free_direction_floor > 0.0) {
-    // The points' information on the translation: where one direction has less than `floor` of
-    // the other's, the prior makes up the difference along it.
-    const Eigen::Matrix2d info = H.topLeftCorner<2, 2>() - wt * wt * Eigen::Matrix2d::Identity();
+    // Where one direction has less than `floor` of the other's information, the prior makes up the
+    // difference along it.
+    const Eigen::Matrix2d info = points_information(H);
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(info);
     const double smaller = std::max(eig.eigenvalues()(0), 0.0), larger = eig.eigenvalues()(1);
     const double wanted = options.free_direction_floor * larger;
@@ -190,8 +195,7 @@ MatchResult refine_match(const ProbabilityGrid& grid, const Rigid2& prior, const
   }
   {
     // H was last evaluated at result.pose (the start or the last accepted step).
-    const Eigen::Vector2d jf = free_weight * free_direction;
-    const Eigen::Matrix2d info = H.topLeftCorner<2, 2>() - wt * wt * Eigen::Matrix2d::Identity() - jf * jf.transpose();
+    const Eigen::Matrix2d info = points_information(H);
     result.information_xx = info(0, 0);
     result.information_xy = 0.5 * (info(0, 1) + info(1, 0));
     result.information_yy = info(1, 1);
